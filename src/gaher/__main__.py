@@ -1,0 +1,5 @@
+import sys
+
+from gaher.cli import main
+
+sys.exit(main())

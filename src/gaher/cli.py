@@ -1,0 +1,93 @@
+"""The ``gaher`` command: ``gaher train``, ``gaher ga ...``, ``gaher analysis ...``."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+from gaher.config import ConfigError, TrainConfig
+
+_HELP = {
+    "polyak": "target <- polyak*target + (1-polyak)*main, once per cycle [0, 1]",
+    "gamma": "discount factor [0, 1]",
+    "q_lr": "critic learning rate [0, 1]",
+    "pi_lr": "actor learning rate [0, 1]",
+    "random_eps": "probability of a uniformly random action [0, 1]",
+    "noise_eps": "std of Gaussian action noise, as a fraction of max_u [0, 1]",
+    "workers": "baselines MPI workers reproduced in-process (episodes and batch scale by it)",
+    "n_cycles": "cycles per epoch (default: the task's baselines value, FetchReach 10, else 50)",
+    "stop_at": "success threshold for epochs_to_threshold and the stop rule",
+    "hidden": "hidden layer sizes",
+    "precision": "matrix products of the hidden layers in fp32 (baselines) or bf16",
+    "threads": "torch threads",
+}
+
+
+def _train_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="gaher train", description="One DDPG+HER training run (baselines HER defaults).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    parser.add_argument("--out", type=Path, required=True, help="run directory (progress.csv, run.json)")
+    parser.add_argument("--no-stop", action="store_true", help="train all epochs even after the threshold")
+    defaults = TrainConfig()
+    for field in dataclasses.fields(TrainConfig):
+        if field.name == "stop":
+            continue
+        flag = "--" + field.name.replace("_", "-")
+        default = getattr(defaults, field.name)
+        if field.name == "hidden":
+            parser.add_argument(flag, type=int, nargs="+", default=list(default), help=_HELP[field.name])
+        elif field.name == "n_cycles":
+            parser.add_argument(flag, type=int, default=None, help=_HELP[field.name])
+        else:
+            parser.add_argument(flag, type=type(default), default=default, help=_HELP.get(field.name, field.name))
+    return parser
+
+
+def train_main(argv: list[str]) -> int:
+    args = _train_parser().parse_args(argv)
+    values = {k: v for k, v in vars(args).items() if k not in ("out", "no_stop")}
+    values["stop"] = not args.no_stop
+    try:
+        cfg = TrainConfig.from_dict(values)
+    except ConfigError as err:
+        print(f"gaher train: error: {err}", file=sys.stderr)
+        return 2
+    from gaher.trainer import train
+
+    def log(message: str) -> None:
+        print(message, file=sys.stderr, flush=True)
+
+    try:
+        record = train(cfg, args.out, log=log)
+    except Exception as err:
+        print(f"gaher train: error: {err} (details in {args.out / 'run.json'})", file=sys.stderr)
+        return 1
+    log(f"status {record['status']}  epochs_to_threshold {record['epochs_to_threshold']}  -> {args.out}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    commands = {"train": "one training run", "ga": "genetic algorithm steps", "analysis": "tables and figures"}
+    if not argv or argv[0] not in commands:
+        usage = "\n".join(f"  gaher {name:<9} {text}" for name, text in commands.items())
+        print(f"usage: gaher COMMAND ...\n{usage}", file=sys.stderr)
+        return 0 if argv[:1] in (["-h"], ["--help"]) else 2
+    command, rest = argv[0], argv[1:]
+    if command == "train":
+        return train_main(rest)
+    if command == "ga":
+        from gaher.ga.cli import main as ga_main
+
+        return ga_main(rest)
+    from gaher.analysis.cli import main as analysis_main
+
+    return analysis_main(rest)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

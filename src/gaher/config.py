@@ -1,0 +1,126 @@
+"""Training options: baselines HER's defaults, and the ranges every value must lie in.
+
+The six parameters that the GA searches keep baselines' names (``polyak``, ``gamma``, ``q_lr``,
+``pi_lr``, ``random_eps``, ``noise_eps``); any value in [0, 1] must be trainable.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+SEARCHED_PARAMS: tuple[str, ...] = ("polyak", "gamma", "q_lr", "pi_lr", "random_eps", "noise_eps")
+"""The paper's six parameters, in the paper's chromosome order."""
+
+ORIGINAL_PARAMS: dict[str, float] = {
+    "polyak": 0.95,
+    "gamma": 0.98,
+    "q_lr": 0.001,
+    "pi_lr": 0.001,
+    "random_eps": 0.3,
+    "noise_eps": 0.2,
+}
+"""baselines HER's values: the paper's 'original' column of Table 1."""
+
+
+class ConfigError(ValueError):
+    """A training option is outside its allowed range; the message names it."""
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One DDPG+HER training run. Defaults are baselines HER's (Plappert et al. 2018)."""
+
+    task: str = "FetchReach-v4"
+    seed: int = 0
+    # Number of baselines MPI workers reproduced in one process: W x rollout_batch_size
+    # episodes per cycle, and each update on W x batch_size samples.
+    workers: int = 1
+    epochs: int = 50
+    # Success threshold: epochs_to_threshold is the first epoch whose test success is >= stop_at.
+    stop_at: float = 0.85
+    # End training at that epoch (the paper's fitness needs no more); False trains all epochs.
+    stop: bool = True
+    # The six searched parameters.
+    polyak: float = 0.95
+    gamma: float = 0.98
+    q_lr: float = 0.001
+    pi_lr: float = 0.001
+    random_eps: float = 0.3
+    noise_eps: float = 0.2
+    # Fixed parameters. n_cycles None means the task's baselines default (FetchReach 10, else 50).
+    n_cycles: int | None = None
+    n_batches: int = 40
+    batch_size: int = 256
+    rollout_batch_size: int = 2
+    n_test_rollouts: int = 10
+    replay_k: int = 4
+    hidden: tuple[int, ...] = (256, 256, 256)
+    buffer_size: int = 1_000_000
+    action_l2: float = 1.0
+    clip_obs: float = 200.0
+    norm_eps: float = 0.01
+    norm_clip: float = 5.0
+    # Matrix products of the wide hidden layers in fp32 (baselines) or bf16 (faster on CPUs
+    # with AMX/AVX512-BF16; weights, gradients of thin layers and Adam stay fp32).
+    precision: str = "fp32"
+    # Execution (not part of the algorithm): torch threads.
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        for name in SEARCHED_PARAMS:
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or math.isnan(value) or not 0.0 <= value <= 1.0:
+                raise ConfigError(f"{name} = {value!r} is outside the allowed range [0, 1]")
+        positive_ints = ("workers", "epochs", "n_batches", "batch_size", "rollout_batch_size",
+                         "n_test_rollouts", "buffer_size", "threads")
+        for name in positive_ints:
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < 1:
+                raise ConfigError(f"{name} = {value!r} must be an integer >= 1")
+        if self.n_cycles is not None and (not isinstance(self.n_cycles, int) or self.n_cycles < 1):
+            raise ConfigError(f"n_cycles = {self.n_cycles!r} must be an integer >= 1")
+        if not isinstance(self.replay_k, int) or self.replay_k < 0:
+            raise ConfigError(f"replay_k = {self.replay_k!r} must be an integer >= 0")
+        if self.precision not in ("fp32", "bf16"):
+            raise ConfigError(f"precision = {self.precision!r} must be 'fp32' or 'bf16'")
+        if not isinstance(self.stop_at, (int, float)) or not 0.0 <= self.stop_at <= 1.0:
+            raise ConfigError(f"stop_at = {self.stop_at!r} is outside the allowed range [0, 1]")
+        if not isinstance(self.seed, int) or self.seed < 0:
+            raise ConfigError(f"seed = {self.seed!r} must be an integer >= 0")
+        if not self.hidden or any(not isinstance(h, int) or h < 1 for h in self.hidden):
+            raise ConfigError(f"hidden = {self.hidden!r} must be a non-empty list of integers >= 1")
+        for name in ("action_l2", "clip_obs", "norm_eps", "norm_clip"):
+            if getattr(self, name) < 0:
+                raise ConfigError(f"{name} = {getattr(self, name)!r} must be >= 0")
+        from gaher.tasks import get_task
+
+        try:
+            get_task(self.task)
+        except ValueError as err:
+            raise ConfigError(f"task: {err}") from None
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> TrainConfig:
+        """Build from a mapping (a GA individual, a workflow job); unknown keys are an error."""
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ConfigError(f"unknown training option(s): {', '.join(unknown)}")
+        values = dict(values)
+        if "hidden" in values:
+            values["hidden"] = tuple(values["hidden"])
+        return cls(**values)
+
+    def to_dict(self) -> dict[str, Any]:
+        record = dataclasses.asdict(self)
+        record["hidden"] = list(self.hidden)
+        return record
+
+    @property
+    def cycles_per_epoch(self) -> int:
+        from gaher.tasks import get_task
+
+        return self.n_cycles if self.n_cycles is not None else get_task(self.task).n_cycles

@@ -1,0 +1,209 @@
+"""DDPG actor and critic with hand-written backpropagation on flat parameter buffers.
+
+Why not autograd: a baselines update (batch 256, 3 x 256 hidden) is about twenty small matrix
+products, and on one CPU core autograd's bookkeeping costs as much as the products themselves.
+Keeping each network's weights in one flat tensor makes Adam, the polyak update and the bf16
+weight cast one operation per network. tests/test_ddpg.py checks every gradient against autograd.
+
+The losses are baselines HER's (Plappert et al. 2018):
+  y        = clip(r + gamma * Q'(o2, g, pi'(o2, g)), -1/(1-gamma), 0)
+  L_critic = mean((y - Q(o, g, u))^2)
+  L_actor  = -mean(Q(o, g, pi(o, g))) + action_l2 * mean((pi / max_u)^2)
+Both gradients come from the same main parameters before either Adam step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+
+PRECISIONS = ("fp32", "bf16")
+_BF16_MIN_WIDTH = 64
+
+
+class FlatMLP:
+    """ReLU MLP whose layers are views into one flat parameter tensor; weights stored (in, out)."""
+
+    def __init__(self, sizes: list[int], generator: torch.Generator) -> None:
+        self.sizes = sizes
+        shapes = [(sizes[i], sizes[i + 1]) for i in range(len(sizes) - 1)]
+        n_params = sum(i * o + o for i, o in shapes)
+        self.flat = torch.zeros(n_params, dtype=torch.float32)
+        self.grad = torch.zeros(n_params, dtype=torch.float32)
+        self.weights, self.biases = self._views(self.flat, shapes)
+        self.grad_weights, self.grad_biases = self._views(self.grad, shapes)
+        for w in self.weights:
+            # Glorot uniform with zero bias: TensorFlow's dense-layer default that baselines uses.
+            bound = math.sqrt(6.0 / (w.shape[0] + w.shape[1]))
+            w.copy_(torch.rand(w.shape, generator=generator) * (2 * bound) - bound)
+        self.compute_weights, self.compute_biases = self.weights, self.biases
+
+    @staticmethod
+    def _views(flat: torch.Tensor, shapes: list[tuple[int, int]]) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+        weights, biases, offset = [], [], 0
+        for n_in, n_out in shapes:
+            weights.append(flat[offset : offset + n_in * n_out].view(n_in, n_out))
+            offset += n_in * n_out
+            biases.append(flat[offset : offset + n_out])
+            offset += n_out
+        return weights, biases
+
+    def prepare(self, precision: str) -> None:
+        """Cast the parameters once for all products of one update (a no-op in fp32).
+
+        In bf16 only the wide hidden-to-hidden layers are cast: their products run on the AMX/AVX512
+        bf16 units about five times faster, while a product with a thin side (the input layer, the
+        output layer) is faster in fp32 on one core.
+        """
+        self.compute_weights, self.compute_biases = list(self.weights), list(self.biases)
+        if precision == "bf16":
+            for i, w in enumerate(self.weights):
+                if min(w.shape) >= _BF16_MIN_WIDTH:
+                    self.compute_weights[i] = w.to(torch.bfloat16)
+                    self.compute_biases[i] = self.biases[i].to(torch.bfloat16)
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, list[torch.Tensor]]:
+        """Output (fp32, no final activation) and each layer's input, kept for backward."""
+        inputs = []
+        last = len(self.weights) - 1
+        for i, (w, b) in enumerate(zip(self.compute_weights, self.compute_biases, strict=True)):
+            x = x.to(w.dtype)
+            inputs.append(x)
+            x = torch.addmm(b, x, w)
+            if i < last:
+                x = torch.relu_(x)
+        return x.float(), inputs
+
+    def backward(
+        self, d_out: torch.Tensor, inputs: list[torch.Tensor], weight_grads: bool, input_cols: slice | None
+    ) -> torch.Tensor | None:
+        """Backpropagate d_out; write weight gradients into ``grad`` when asked.
+
+        Returns the gradient with respect to the input columns ``input_cols`` (None: not needed).
+        """
+        d = d_out
+        for i in range(len(self.weights) - 1, -1, -1):
+            w = self.compute_weights[i]
+            d = d.to(w.dtype)
+            if weight_grads:
+                if w.dtype == torch.float32:
+                    torch.mm(inputs[i].t(), d, out=self.grad_weights[i])
+                    torch.sum(d, dim=0, out=self.grad_biases[i])
+                else:
+                    self.grad_weights[i].copy_(torch.mm(inputs[i].t(), d))
+                    self.grad_biases[i].copy_(d.sum(dim=0, dtype=torch.float32))
+            if i == 0:
+                return None if input_cols is None else torch.mm(d, w[input_cols].t()).float()
+            # inputs[i] is the ReLU output of layer i-1: the gradient passes where it is positive.
+            d = torch.ops.aten.threshold_backward(torch.mm(d, w.t()), inputs[i], 0.0)
+        return None
+
+
+class Adam:
+    """Adam exactly as baselines' MpiAdam: step = lr * sqrt(1 - b2^t) / (1 - b1^t) * m / (sqrt(v) + eps)."""
+
+    def __init__(self, net: FlatMLP, lr: float, beta1: float = 0.9, beta2: float = 0.999, eps: float = 1e-8):
+        self.net, self.lr, self.beta1, self.beta2, self.eps = net, lr, beta1, beta2, eps
+        self.m = torch.zeros_like(net.flat)
+        self.v = torch.zeros_like(net.flat)
+        self.t = 0
+
+    def step(self) -> None:
+        self.t += 1
+        g = self.net.grad
+        self.m.mul_(self.beta1).add_(g, alpha=1 - self.beta1)
+        self.v.mul_(self.beta2).addcmul_(g, g, value=1 - self.beta2)
+        step = self.lr * math.sqrt(1 - self.beta2**self.t) / (1 - self.beta1**self.t)
+        self.net.flat.addcdiv_(self.m, self.v.sqrt().add_(self.eps), value=-step)
+
+
+@dataclass
+class UpdateStats:
+    critic_loss: torch.Tensor
+    actor_loss: torch.Tensor
+
+
+class DDPG:
+    """Actor pi(o_n, g_n) = max_u * tanh(MLP) and critic Q(o_n, g_n, u / max_u), with targets."""
+
+    def __init__(
+        self,
+        input_dim: int,
+        action_dim: int,
+        max_u: float,
+        hidden: tuple[int, ...],
+        gamma: float,
+        polyak: float,
+        q_lr: float,
+        pi_lr: float,
+        action_l2: float,
+        generator: torch.Generator,
+        precision: str = "fp32",
+    ) -> None:
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision {precision!r} is not one of {PRECISIONS}")
+        self.action_dim, self.max_u = action_dim, max_u
+        self.gamma, self.polyak, self.action_l2, self.precision = gamma, polyak, action_l2, precision
+        # gamma = 1 makes baselines' clip 1/(1-gamma) a division by zero: the lower clip vanishes.
+        self.clip_return = math.inf if gamma >= 1.0 else 1.0 / (1.0 - gamma)
+        self.actor = FlatMLP([input_dim, *hidden, action_dim], generator)
+        self.critic = FlatMLP([input_dim + action_dim, *hidden, 1], generator)
+        self.actor_target = FlatMLP([input_dim, *hidden, action_dim], generator)
+        self.critic_target = FlatMLP([input_dim + action_dim, *hidden, 1], generator)
+        self.actor_target.flat.copy_(self.actor.flat)
+        self.critic_target.flat.copy_(self.critic.flat)
+        self.actor_opt = Adam(self.actor, pi_lr)
+        self.critic_opt = Adam(self.critic, q_lr)
+
+    def _prepare(self, *nets: FlatMLP) -> None:
+        for net in nets:
+            net.prepare(self.precision)
+
+    def act(self, inputs: torch.Tensor) -> torch.Tensor:
+        """Deterministic actions for normalised inputs [o_n, g_n]."""
+        self._prepare(self.actor)
+        out, _ = self.actor.forward(inputs)
+        return torch.tanh(out) * self.max_u
+
+    def q_value(self, inputs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        self._prepare(self.critic)
+        q, _ = self.critic.forward(torch.cat([inputs, actions / self.max_u], dim=1))
+        return q
+
+    def update(self, inputs: torch.Tensor, inputs2: torch.Tensor, actions: torch.Tensor, rewards: torch.Tensor
+               ) -> UpdateStats:
+        """One gradient step of critic and actor on a batch; inputs are normalised [o, g]."""
+        self._prepare(self.actor, self.critic, self.actor_target, self.critic_target)
+        batch = inputs.shape[0]
+        a2_pre, _ = self.actor_target.forward(inputs2)
+        q2, _ = self.critic_target.forward(torch.cat([inputs2, torch.tanh(a2_pre)], dim=1))
+        target = torch.clamp(rewards.view(-1, 1) + self.gamma * q2, -self.clip_return, 0.0)
+
+        q, critic_inputs = self.critic.forward(torch.cat([inputs, actions / self.max_u], dim=1))
+        td = q - target
+        critic_loss = td.square().mean()
+        self.critic.backward(td * (2.0 / batch), critic_inputs, weight_grads=True, input_cols=None)
+
+        a_pre, actor_inputs = self.actor.forward(inputs)
+        p = torch.tanh(a_pre)  # pi / max_u
+        q_pi, q_pi_inputs = self.critic.forward(torch.cat([inputs, p], dim=1))
+        actor_loss = -q_pi.mean() + self.action_l2 * p.square().mean()
+        action_cols = slice(inputs.shape[1], inputs.shape[1] + self.action_dim)
+        d_q = torch.full_like(q_pi, -1.0 / batch)
+        d_p = self.critic.backward(d_q, q_pi_inputs, weight_grads=False, input_cols=action_cols)
+        d_p = d_p + p * (2.0 * self.action_l2 / p.numel())
+        self.actor.backward(d_p * (1.0 - p.square()), actor_inputs, weight_grads=True, input_cols=None)
+
+        self.critic_opt.step()
+        self.actor_opt.step()
+        return UpdateStats(critic_loss=critic_loss, actor_loss=actor_loss)
+
+    def update_targets(self) -> None:
+        """target <- polyak * target + (1 - polyak) * main (baselines' semantics, once per cycle)."""
+        for main, target in ((self.actor, self.actor_target), (self.critic, self.critic_target)):
+            target.flat.mul_(self.polyak).add_(main.flat, alpha=1.0 - self.polyak)
+
+    def parameters_finite(self) -> bool:
+        return bool(torch.isfinite(self.actor.flat).all() and torch.isfinite(self.critic.flat).all())

@@ -1,0 +1,219 @@
+"""One DDPG+HER training run, epoch by epoch, as baselines HER runs it.
+
+An epoch is n_cycles cycles; a cycle is one episode in each of W x rollout_batch_size environments,
+n_batches updates on W x batch_size relabelled transitions (baselines averages the W workers'
+gradients of their 256-sample means, which equals one step on the union), then one polyak update
+of the targets. Each epoch ends with deterministic test episodes; its test success rate decides
+the stop rule (the paper's fitness counts epochs until it first reaches the threshold).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import subprocess
+import sys
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+import gaher
+from gaher.config import TrainConfig
+from gaher.ddpg import DDPG
+from gaher.her import ReplayBuffer, sample_her_transitions
+from gaher.io import write_json_atomic, write_text_atomic
+from gaher.normalizer import Normalizer
+from gaher.rollout import RolloutWorker
+from gaher.tasks import get_task
+
+PROGRESS_COLUMNS = (
+    "epoch", "env_steps", "episodes", "updates", "wall_s", "test/success_rate", "train/success_rate",
+    "test/mean_Q", "train/critic_loss", "train/actor_loss",
+)
+WALL_CLOCK_COLUMNS = ("wall_s",)
+
+
+class Diverged(RuntimeError):
+    """A loss, Q value or parameter became NaN or infinite."""
+
+
+def versions() -> dict[str, str]:
+    import gymnasium_robotics
+    import mujoco
+
+    return {
+        "gaher": gaher.__version__, "torch": torch.__version__, "mujoco": mujoco.__version__,
+        "gymnasium_robotics": getattr(gymnasium_robotics, "__version__", "unknown"),
+        "numpy": np.__version__, "python": sys.version.split()[0],
+    }
+
+
+def git_commit() -> str | None:
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent, capture_output=True, text=True, timeout=5
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None if out.returncode == 0 else None
+
+
+def progress_csv(rows: list[dict[str, Any]]) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=PROGRESS_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+    return buffer.getvalue()
+
+
+class Trainer:
+    """Holds the environments, agent, buffer and normalisers of one run."""
+
+    def __init__(self, cfg: TrainConfig) -> None:
+        self.cfg = cfg
+        task = get_task(cfg.task)
+        self.horizon = task.horizon
+        n_envs = cfg.workers * cfg.rollout_batch_size
+        seeds = np.random.SeedSequence(cfg.seed)
+        env_seq, test_seq, explore_seq, replay_seq, torch_seq = seeds.spawn(5)
+        self.train_worker = RolloutWorker([task.make() for _ in range(n_envs)], task.horizon, 1.0)
+        self.test_worker = RolloutWorker([task.make() for _ in range(n_envs)], task.horizon, 1.0)
+        self.train_worker.seed([int(s.generate_state(1)[0]) for s in env_seq.spawn(n_envs)])
+        self.test_worker.seed([int(s.generate_state(1)[0]) for s in test_seq.spawn(n_envs)])
+        env = self.train_worker.envs[0]
+        self.max_u = float(env.action_space.high[0])
+        self.train_worker.max_u = self.test_worker.max_u = self.max_u
+        self.reward_fn = env.compute_reward
+        self.explore_rng = np.random.default_rng(explore_seq)
+        self.replay_rng = np.random.default_rng(replay_seq)
+        sample_obs = env.reset(seed=0)[0]
+        dims = {"o": sample_obs["observation"].size, "g": sample_obs["desired_goal"].size,
+                "u": env.action_space.shape[0]}
+        self.o_norm = Normalizer(dims["o"], cfg.norm_eps, cfg.norm_clip)
+        self.g_norm = Normalizer(dims["g"], cfg.norm_eps, cfg.norm_clip)
+        # Each baselines worker keeps its own buffer of buffer_size transitions.
+        self.buffer = ReplayBuffer(cfg.buffer_size * cfg.workers, task.horizon, dims)
+        generator = torch.Generator().manual_seed(int(torch_seq.generate_state(1)[0]))
+        self.agent = DDPG(
+            dims["o"] + dims["g"], dims["u"], self.max_u, cfg.hidden, cfg.gamma, cfg.polyak, cfg.q_lr,
+            cfg.pi_lr, cfg.action_l2, generator, cfg.precision,
+        )
+
+    def _inputs(self, o: np.ndarray, g: np.ndarray) -> torch.Tensor:
+        clip = self.cfg.clip_obs
+        o_t = torch.from_numpy(np.clip(o, -clip, clip).astype(np.float32, copy=False))
+        g_t = torch.from_numpy(np.clip(g, -clip, clip).astype(np.float32, copy=False))
+        return torch.cat([self.o_norm.normalize(o_t), self.g_norm.normalize(g_t)], dim=1)
+
+    def act(self, o: np.ndarray, g: np.ndarray) -> torch.Tensor:
+        return self.agent.act(self._inputs(o, g))
+
+    def q_value(self, o: np.ndarray, g: np.ndarray, u: np.ndarray) -> torch.Tensor:
+        return self.agent.q_value(self._inputs(o, g), torch.from_numpy(u.astype(np.float32, copy=False)))
+
+    def _update_normalizers(self, episodes) -> None:
+        # baselines: relabel T x (episodes) transitions of the new episodes and feed their o and g.
+        n = episodes.n_episodes
+        sample = sample_her_transitions(
+            episodes, n, n * self.horizon, self.replay_rng, self.reward_fn, self.cfg.replay_k
+        )
+        clip = self.cfg.clip_obs
+        self.o_norm.update(np.clip(sample.o, -clip, clip))
+        self.g_norm.update(np.clip(sample.g, -clip, clip))
+
+    def cycle(self) -> tuple[np.ndarray, float, float]:
+        """Collect, store, train, update targets; returns training successes and the last losses."""
+        cfg = self.cfg
+        result = self.train_worker.generate(
+            self.act, exploration=(cfg.random_eps, cfg.noise_eps, self.explore_rng)
+        )
+        self.buffer.store(result.episodes, self.replay_rng)
+        self._update_normalizers(result.episodes)
+        critic_loss = actor_loss = math.nan
+        for _ in range(cfg.n_batches):
+            batch = self.buffer.sample(
+                cfg.workers * cfg.batch_size, self.replay_rng, self.reward_fn, cfg.replay_k
+            )
+            stats = self.agent.update(
+                self._inputs(batch.o, batch.g), self._inputs(batch.o2, batch.g),
+                torch.from_numpy(batch.u), torch.from_numpy(batch.r),
+            )
+            critic_loss, actor_loss = float(stats.critic_loss), float(stats.actor_loss)
+        if not (math.isfinite(critic_loss) and math.isfinite(actor_loss)):
+            raise Diverged(f"loss became non-finite (critic {critic_loss}, actor {actor_loss})")
+        self.agent.update_targets()
+        return result.success, critic_loss, actor_loss
+
+    def test(self) -> tuple[float, float]:
+        """Deterministic episodes: success rate and mean Q of the actions taken."""
+        successes, q_sum, steps = [], 0.0, 0
+        for _ in range(self.cfg.n_test_rollouts):
+            result = self.test_worker.generate(self.act, q_value=self.q_value)
+            successes.append(result.success)
+            q_sum += result.q_sum
+            steps += result.steps
+        mean_q = q_sum / steps
+        if not math.isfinite(mean_q):
+            raise Diverged(f"test Q became non-finite ({mean_q})")
+        return float(np.mean(np.concatenate(successes))), mean_q
+
+
+def train(cfg: TrainConfig, out_dir: Path, log=print) -> dict[str, Any]:
+    """Run training, writing progress.csv each epoch and run.json at the end; returns run.json's record."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    torch.set_num_threads(cfg.threads)
+    record: dict[str, Any] = {
+        "config": cfg.to_dict(), "stop_at": cfg.stop_at, "status": "ok", "message": "",
+        "epochs_to_threshold": None, "env_steps_to_threshold": None, "epochs_run": 0,
+        "final_test_success": None, "best_test_success": None,
+        "versions": versions(), "git_commit": git_commit(),
+    }
+    rows: list[dict[str, Any]] = []
+    start = time.perf_counter()
+    try:
+        trainer = Trainer(cfg)
+        env_steps = episodes = updates = 0
+        for epoch in range(1, cfg.epochs + 1):
+            train_success, critic_loss, actor_loss = [], math.nan, math.nan
+            for _ in range(cfg.cycles_per_epoch):
+                success, critic_loss, actor_loss = trainer.cycle()
+                train_success.append(success)
+                env_steps += success.size * trainer.horizon
+                episodes += success.size
+                updates += cfg.n_batches
+            test_success, mean_q = trainer.test()
+            rows.append({
+                "epoch": epoch, "env_steps": env_steps, "episodes": episodes, "updates": updates,
+                "wall_s": round(time.perf_counter() - start, 3), "test/success_rate": test_success,
+                "train/success_rate": float(np.mean(np.concatenate(train_success))), "test/mean_Q": mean_q,
+                "train/critic_loss": critic_loss, "train/actor_loss": actor_loss,
+            })
+            write_text_atomic(out_dir / "progress.csv", progress_csv(rows))
+            record["epochs_run"] = epoch
+            record["final_test_success"] = test_success
+            record["best_test_success"] = max(record["best_test_success"] or 0.0, test_success)
+            log(f"[{cfg.task} seed {cfg.seed}] epoch {epoch}/{cfg.epochs}  test success {test_success:.3f}  "
+                f"env steps {env_steps}  {rows[-1]['wall_s']:.1f} s")
+            if record["epochs_to_threshold"] is None and test_success >= cfg.stop_at:
+                record["epochs_to_threshold"] = epoch
+                record["env_steps_to_threshold"] = env_steps
+                if cfg.stop:
+                    break
+    except Diverged as err:
+        record["status"], record["message"] = "diverged", str(err)
+        log(f"[{cfg.task} seed {cfg.seed}] diverged: {err}")
+    except Exception as err:
+        record["status"] = "error"
+        record["message"] = "".join(traceback.format_exception_only(type(err), err)).strip()
+        write_json_atomic(out_dir / "run.json", record)
+        raise
+    record["wall_s"] = round(time.perf_counter() - start, 3)
+    write_json_atomic(out_dir / "run.json", record)
+    return record
