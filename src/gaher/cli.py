@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import sys
 from pathlib import Path
 
-from gaher.config import ConfigError, TrainConfig
+from gaher.config import SEARCHED_PARAMS, ConfigError, TrainConfig
 
 _HELP = {
     "polyak": "target <- polyak*target + (1-polyak)*main, once per cycle [0, 1]",
@@ -32,6 +33,11 @@ def _train_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--out", type=Path, required=True, help="run directory (progress.csv, run.json)")
     parser.add_argument("--no-stop", action="store_true", help="train all epochs even after the threshold")
+    parser.add_argument(
+        "--params-from", type=Path, default=None,
+        help="JSON file whose 'params' mapping (or top level) sets searched parameters, e.g. a GA best.json; "
+        "explicit flags on the command line take precedence",
+    )
     defaults = TrainConfig()
     for field in dataclasses.fields(TrainConfig):
         if field.name == "stop":
@@ -47,11 +53,31 @@ def _train_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _params_from(path: Path) -> dict[str, float]:
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise ConfigError(f"--params-from {path}: cannot read JSON ({err})") from None
+    params = record.get("params", record) if isinstance(record, dict) else None
+    if not isinstance(params, dict):
+        raise ConfigError(f"--params-from {path}: expected a JSON object with a 'params' mapping")
+    unknown = sorted(set(params) - set(SEARCHED_PARAMS))
+    if unknown:
+        raise ConfigError(f"--params-from {path}: unknown parameter(s) {', '.join(unknown)}")
+    return params
+
+
 def train_main(argv: list[str]) -> int:
-    args = _train_parser().parse_args(argv)
-    values = {k: v for k, v in vars(args).items() if k not in ("out", "no_stop")}
+    parser = _train_parser()
+    args = parser.parse_args(argv)
+    values = {k: v for k, v in vars(args).items() if k not in ("out", "no_stop", "params_from")}
     values["stop"] = not args.no_stop
     try:
+        if args.params_from is not None:
+            explicit = {a.dest for a in parser._actions if any(opt in argv for opt in a.option_strings)}
+            for name, value in _params_from(args.params_from).items():
+                if name not in explicit:
+                    values[name] = value
         cfg = TrainConfig.from_dict(values)
     except ConfigError as err:
         print(f"gaher train: error: {err}", file=sys.stderr)

@@ -172,14 +172,18 @@ class DDPG:
         q, _ = self.critic.forward(torch.cat([inputs, actions / self.max_u], dim=1))
         return q
 
+    def critic_target_values(self, inputs2: torch.Tensor, rewards: torch.Tensor) -> torch.Tensor:
+        """y = clip(r + gamma * Q'(o2, g, pi'(o2, g)), -clip_return, 0); targets must be prepared."""
+        a2_pre, _ = self.actor_target.forward(inputs2)
+        q2, _ = self.critic_target.forward(torch.cat([inputs2, torch.tanh(a2_pre)], dim=1))
+        return torch.clamp(rewards.view(-1, 1) + self.gamma * q2, -self.clip_return, 0.0)
+
     def update(self, inputs: torch.Tensor, inputs2: torch.Tensor, actions: torch.Tensor, rewards: torch.Tensor
                ) -> UpdateStats:
         """One gradient step of critic and actor on a batch; inputs are normalised [o, g]."""
         self._prepare(self.actor, self.critic, self.actor_target, self.critic_target)
         batch = inputs.shape[0]
-        a2_pre, _ = self.actor_target.forward(inputs2)
-        q2, _ = self.critic_target.forward(torch.cat([inputs2, torch.tanh(a2_pre)], dim=1))
-        target = torch.clamp(rewards.view(-1, 1) + self.gamma * q2, -self.clip_return, 0.0)
+        target = self.critic_target_values(inputs2, rewards)
 
         q, critic_inputs = self.critic.forward(torch.cat([inputs, actions / self.max_u], dim=1))
         td = q - target
@@ -204,6 +208,3 @@ class DDPG:
         """target <- polyak * target + (1 - polyak) * main (baselines' semantics, once per cycle)."""
         for main, target in ((self.actor, self.actor_target), (self.critic, self.critic_target)):
             target.flat.mul_(self.polyak).add_(main.flat, alpha=1.0 - self.polyak)
-
-    def parameters_finite(self) -> bool:
-        return bool(torch.isfinite(self.actor.flat).all() and torch.isfinite(self.critic.flat).all())

@@ -7,7 +7,9 @@ Every task is a gymnasium-robotics style GoalEnv: dict observations with ``obser
 
 from __future__ import annotations
 
+import contextlib
 import importlib
+import io
 from dataclasses import dataclass
 
 import gymnasium as gym
@@ -32,12 +34,47 @@ def _fetch_factory(env_id: str) -> str:
     return f"gaher.tasks:make_{env_id.split('-')[0].lower()}"
 
 
-def _make_fetch(env_id: str) -> gym.Env:
-    import gymnasium_robotics  # noqa: F401  (registers the Fetch environments)
+class _FetchUtils:
+    """gymnasium-robotics' mujoco_utils with a vectorised ``robot_get_obs``.
 
-    # The TimeLimit/OrderEnforcing/checker wrappers add per-step overhead; the trainer counts
-    # the horizon itself, so it steps the raw environment.
-    return gym.make(env_id).unwrapped
+    The stock function looks every robot joint up by name on every step, which costs as much as
+    the physics itself; reading precomputed qpos/qvel addresses gives the same arrays
+    (tests/test_tasks.py checks equality with the stock environment).
+    """
+
+    def __init__(self, module, model, joint_names: tuple[str, ...]) -> None:
+        import mujoco
+        import numpy as np
+
+        self._module = module
+        ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in joint_names if n.startswith("robot")]
+        one_dof = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
+        if not all(model.jnt_type[i] in one_dof for i in ids):
+            raise ValueError("fast joint reads assume hinge or slide robot joints")
+        self._qpos_adr = np.array([model.jnt_qposadr[i] for i in ids])
+        self._qvel_adr = np.array([model.jnt_dofadr[i] for i in ids])
+
+    def robot_get_obs(self, model, data, joint_names):
+        return data.qpos[self._qpos_adr], data.qvel[self._qvel_adr]
+
+    def __getattr__(self, name: str):
+        return getattr(self._module, name)
+
+
+def make_fetch_env(env_id: str, fast_obs: bool = True) -> gym.Env:
+    """A raw Fetch env: the trainer counts the horizon itself, so TimeLimit and checker wrappers go."""
+    with contextlib.redirect_stderr(io.StringIO()):
+        # Registers the Fetch environments; its import prints a notice about Adroit versions.
+        import gymnasium_robotics  # noqa: F401
+
+    env = gym.make(env_id).unwrapped
+    if fast_obs:
+        env._utils = _FetchUtils(env._utils, env.model, env._model_names.joint_names)
+    return env
+
+
+def _make_fetch(env_id: str) -> gym.Env:
+    return make_fetch_env(env_id)
 
 
 def make_fetchreach() -> gym.Env:
@@ -63,7 +100,7 @@ TASKS: dict[str, TaskSpec] = {
         TaskSpec("FetchPush-v4", _fetch_factory("FetchPush-v4"), horizon=50, n_cycles=50),
         TaskSpec("FetchSlide-v4", _fetch_factory("FetchSlide-v4"), horizon=50, n_cycles=50),
         TaskSpec("FetchPickAndPlace-v4", _fetch_factory("FetchPickAndPlace-v4"), horizon=50, n_cycles=50),
-        TaskSpec("DoorOpening-v0", "gaher.envs.door:make_door_env", horizon=100, n_cycles=50),
+        TaskSpec("DoorOpening-v0", "gaher.envs.door:make_door_env", horizon=50, n_cycles=50),
     )
 }
 

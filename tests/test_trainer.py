@@ -1,0 +1,112 @@
+"""Training runs end to end at a tiny budget: outputs, stop rule, determinism, extreme parameters."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from gaher.config import ConfigError, TrainConfig
+from gaher.tasks import make_fetch_env
+from gaher.trainer import PROGRESS_COLUMNS, WALL_CLOCK_COLUMNS, train
+
+TINY = {"task": "FetchReach-v4", "epochs": 2, "n_cycles": 2, "n_batches": 3, "batch_size": 32,
+        "n_test_rollouts": 1, "hidden": (16, 16), "stop": False}
+
+
+def _rows(path):
+    with open(path / "progress.csv", newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def test_cli_smoke_run_writes_progress_and_run_json(tmp_path):
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "gaher", "train", "--task", "FetchReach-v4", "--seed", "3", "--epochs", "2",
+           "--n-cycles", "1", "--n-batches", "2", "--batch-size", "16", "--n-test-rollouts", "1",
+           "--hidden", "8", "--stop-at", "1.0", "--out", str(out)]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    rows = _rows(out)
+    assert [int(r["epoch"]) for r in rows] == [1, 2]
+    assert tuple(rows[0]) == PROGRESS_COLUMNS
+    assert [int(r["env_steps"]) for r in rows] == [100, 200]  # 1 cycle x 2 episodes x 50 steps
+    assert [int(r["updates"]) for r in rows] == [2, 4]
+    record = json.loads((out / "run.json").read_text())
+    assert record["status"] == "ok"
+    assert record["config"]["seed"] == 3 and record["config"]["hidden"] == [8]
+    assert set(record["versions"]) >= {"torch", "mujoco", "gymnasium_robotics", "gaher"}
+    assert "epoch 2/2" in done.stderr
+
+
+def test_workers_scale_episodes_per_cycle(tmp_path):
+    record = train(TrainConfig.from_dict({**TINY, "workers": 3, "epochs": 1}), tmp_path)
+    assert int(_rows(tmp_path)[0]["env_steps"]) == 2 * 3 * 2 * 50
+    assert record["epochs_run"] == 1
+
+
+def test_stop_rule_ends_at_first_epoch_reaching_threshold(tmp_path):
+    record = train(TrainConfig.from_dict({**TINY, "epochs": 5, "stop_at": 0.0, "stop": True}), tmp_path)
+    assert record["epochs_to_threshold"] == 1
+    assert record["env_steps_to_threshold"] == 200
+    assert len(_rows(tmp_path)) == 1
+
+
+def test_threshold_never_reached_gives_null(tmp_path):
+    record = train(TrainConfig.from_dict({**TINY, "stop_at": 1.0, "stop": True}), tmp_path)
+    # An untrained FetchReach policy does not succeed in every test episode.
+    assert record["status"] == "ok"
+    assert record["epochs_to_threshold"] is None and record["epochs_run"] == 2
+
+
+def test_same_seed_gives_identical_progress_apart_from_wall_clock(tmp_path):
+    cfg = TrainConfig.from_dict({**TINY, "seed": 7})
+    train(cfg, tmp_path / "a")
+    train(cfg, tmp_path / "b")
+    train(TrainConfig.from_dict({**TINY, "seed": 8}), tmp_path / "c")
+
+    def strip(rows):
+        return [{k: v for k, v in r.items() if k not in WALL_CLOCK_COLUMNS} for r in rows]
+
+    assert strip(_rows(tmp_path / "a")) == strip(_rows(tmp_path / "b"))
+    assert strip(_rows(tmp_path / "a")) != strip(_rows(tmp_path / "c"))
+
+
+@pytest.mark.parametrize("params", [
+    {"gamma": 1.0}, {"q_lr": 1.0, "pi_lr": 1.0}, {"q_lr": 0.0, "pi_lr": 0.0}, {"polyak": 1.0},
+    {"polyak": 0.0, "gamma": 0.0}, {"random_eps": 1.0, "noise_eps": 1.0},
+])
+def test_any_value_in_unit_interval_ends_ok_or_diverged(tmp_path, params):
+    record = train(TrainConfig.from_dict({**TINY, **params}), tmp_path)
+    assert record["status"] in ("ok", "diverged")
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == record["status"]
+
+
+@pytest.mark.parametrize(("args", "field"), [
+    (["--gamma", "1.5"], "gamma"), (["--noise-eps", "-0.1"], "noise_eps"), (["--task", "Nope-v0"], "Nope-v0"),
+    (["--workers", "0"], "workers"), (["--precision", "fp8"], "precision"),
+])
+def test_bad_options_exit_nonzero_naming_the_field(tmp_path, args, field):
+    done = subprocess.run([sys.executable, "-m", "gaher", "train", "--out", str(tmp_path), *args],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert field in done.stderr
+    assert not (tmp_path / "run.json").exists()
+
+
+def test_unknown_option_in_mapping_is_refused():
+    with pytest.raises(ConfigError, match="polyakk"):
+        TrainConfig.from_dict({"polyakk": 0.5})
+
+
+@pytest.mark.parametrize("env_id", ["FetchReach-v4", "FetchPush-v4"])
+def test_fast_joint_reads_give_the_stock_observations(env_id):
+    fast, stock = make_fetch_env(env_id, fast_obs=True), make_fetch_env(env_id, fast_obs=False)
+    obs_f, obs_s = fast.reset(seed=5)[0], stock.reset(seed=5)[0]
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        for key in obs_f:
+            assert np.array_equal(obs_f[key], obs_s[key])
+        action = rng.uniform(-1, 1, 4)
+        obs_f, obs_s = fast.step(action)[0], stock.step(action)[0]
