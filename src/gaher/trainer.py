@@ -43,13 +43,18 @@ class Diverged(RuntimeError):
 
 
 def versions() -> dict[str, str]:
-    import gymnasium_robotics
-    import mujoco
+    from importlib.metadata import PackageNotFoundError, version
+
+    def installed(name: str) -> str:
+        try:
+            return version(name)
+        except PackageNotFoundError:
+            return "not installed"
 
     return {
-        "gaher": gaher.__version__, "torch": torch.__version__, "mujoco": mujoco.__version__,
-        "gymnasium_robotics": getattr(gymnasium_robotics, "__version__", "unknown"),
-        "numpy": np.__version__, "python": sys.version.split()[0],
+        "gaher": gaher.__version__, "torch": torch.__version__, "mujoco": installed("mujoco"),
+        "gymnasium": installed("gymnasium"), "gymnasium_robotics": installed("gymnasium-robotics"),
+        "robosuite": installed("robosuite"), "numpy": np.__version__, "python": sys.version.split()[0],
     }
 
 

@@ -1,0 +1,144 @@
+"""``gaher ga ...``: the GA steps the Snakemake workflow calls, one process per step.
+
+Exit codes: 0 success; 1 a training ended with status 'error' (evaluate); 2 a usage, config or
+input error (a failed, missing or mismatched run, a wrong file), with a message on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from gaher.ga.config import GAConfigError, load_ga_config
+from gaher.ga.fitness import cached_stub, check_cached_stub, run_outcome
+from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
+from gaher.ga.synthetic import SYNTHETIC_FITNESS, run_synthetic
+from gaher.io import dumps_json, write_json_atomic
+
+
+def _read_ga_file(path: str, kind: str) -> dict[str, Any]:
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise GAError(f"cannot read {path}: {err}") from None
+    return check_file(data, kind, path)
+
+
+def _init(args: argparse.Namespace) -> int:
+    write_json_atomic(args.out, initial_population(load_ga_config(args.config)))
+    return 0
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    population = _read_ga_file(args.population, "population")
+    individuals = population["individuals"]
+    if not 0 <= args.index < len(individuals):
+        raise GAError(f"--index {args.index} is outside 0..{len(individuals) - 1} of {args.population}")
+    ind = individuals[args.index]
+    out = Path(args.out)
+    if ind["evaluation"] == "cache":
+        write_json_atomic(out / "run.json", cached_stub(ind))
+        print(f"{ind['id']}: cached from {ind['cached_from']}, no training")
+        return 0
+    from gaher.config import ConfigError, TrainConfig
+    from gaher.trainer import train  # the heavy import (torch, MuJoCo), only when training
+
+    config = population["config"]
+    try:
+        cfg = TrainConfig.from_dict({**config["train"], **ind["params"], "seed": config["train_seed"]})
+    except ConfigError as err:
+        raise GAError(f"individual {ind['id']}: {err}") from None
+    record = train(cfg, out)
+    if record.get("status") == "error":
+        print(f"gaher ga evaluate: training of {ind['id']} in {out} failed: {record.get('message')}",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def _assess(args: argparse.Namespace) -> int:
+    population = _read_ga_file(args.population, "population")
+    individuals = population["individuals"]
+    if len(args.runs) != len(individuals):
+        raise GAError(f"{len(args.runs)} run directories given for the {len(individuals)} individuals "
+                      f"of {args.population}; give one per individual, in order")
+    outcomes = []
+    for ind, run_dir in zip(individuals, args.runs, strict=True):
+        if ind["evaluation"] == "train":
+            outcomes.append(run_outcome(run_dir, ind, population["config"]))
+        else:
+            check_cached_stub(run_dir, ind)
+            outcomes.append(None)
+    write_json_atomic(args.out, assess(population, outcomes))
+    return 0
+
+
+def _breed(args: argparse.Namespace) -> int:
+    write_json_atomic(args.out, breed(_read_ga_file(args.assessed, "assessed")))
+    return 0
+
+
+def _best(args: argparse.Namespace) -> int:
+    best = best_individual([_read_ga_file(path, "assessed") for path in args.assessed])
+    if args.out:
+        write_json_atomic(args.out, best)
+    sys.stdout.write(dumps_json(best))
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
+    _, best = run_synthetic(load_ga_config(args.config), args.fitness, args.out)
+    sys.stdout.write(dumps_json(best))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="gaher ga", description="Genetic algorithm steps (docs/ga.md).")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("init", help="validate a GA config and write generation 0 (random)")
+    p.add_argument("--config", required=True, help="GA config, .json or .yaml")
+    p.add_argument("--out", required=True, help="gen000.json to write")
+    p.set_defaults(func=_init)
+
+    p = sub.add_parser("evaluate", help="train one individual (or write its cache stub)")
+    p.add_argument("--population", required=True, help="genNNN.json")
+    p.add_argument("--index", required=True, type=int, help="individual index, from 0")
+    p.add_argument("--out", required=True, help="run directory to write")
+    p.set_defaults(func=_evaluate)
+
+    p = sub.add_parser("assess", help="read the runs of a generation and fill in fitness")
+    p.add_argument("--population", required=True, help="genNNN.json")
+    p.add_argument("--runs", required=True, nargs="+", help="one run directory per individual, in order")
+    p.add_argument("--out", required=True, help="genNNN.assessed.json to write")
+    p.set_defaults(func=_assess)
+
+    p = sub.add_parser("breed", help="breed the next generation from an assessed one")
+    p.add_argument("--assessed", required=True, help="genNNN.assessed.json")
+    p.add_argument("--out", required=True, help="gen(NNN+1).json to write")
+    p.set_defaults(func=_breed)
+
+    p = sub.add_parser("best", help="the best individual over a GA run")
+    p.add_argument("--assessed", required=True, nargs="+", help="all genNNN.assessed.json of one GA run")
+    p.add_argument("--out", help="best.json to write (it is always printed)")
+    p.set_defaults(func=_best)
+
+    p = sub.add_parser("run", help="a whole GA run in one process against a synthetic fitness")
+    p.add_argument("--config", required=True, help="GA config, .json or .yaml")
+    p.add_argument("--fitness", default="synthetic-distance", choices=sorted(SYNTHETIC_FITNESS))
+    p.add_argument("--out", help="directory for the generation files and best.json")
+    p.set_defaults(func=_run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run one GA step; return the exit code (see the module docstring)."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (GAError, GAConfigError) as err:
+        print(f"gaher ga {args.command}: error: {err}", file=sys.stderr)
+        return 2

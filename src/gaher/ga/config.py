@@ -1,0 +1,249 @@
+"""The GA's configuration: defaults, validation with messages that name the field, loading.
+
+Every GA step reads the validated config embedded in its input population file, so a step never
+depends on a config file that might have changed since ``gaher ga init``.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS, ConfigError, TrainConfig
+
+SCHEMES: tuple[str, ...] = ("generational", "steady_state")
+DECODINGS: tuple[str, ...] = ("paper", "original")
+NEVER_REACHED: tuple[str, ...] = ("zero", "one_over_max")
+
+PAPER_GA_PARAMS: dict[str, float] = {
+    "polyak": 0.184,
+    "gamma": 0.88,
+    "q_lr": 0.001,
+    "pi_lr": 0.001,
+    "random_eps": 0.055,
+    "noise_eps": 0.774,
+}
+"""The paper's Table 1 GA column: the default target of the synthetic fitness."""
+
+DEFAULTS: dict[str, Any] = {
+    "scheme": "generational",
+    "population_size": 30,
+    "generations": 30,
+    "searched": list(SEARCHED_PARAMS),
+    "bounds": {},  # filled per searched parameter with [0.0, 1.0]
+    "fixed": {},  # filled per non-searched parameter with ORIGINAL_PARAMS
+    "decoding": "paper",
+    "selection_pressure": 1.5,
+    "crossover_swap_prob": 0.5,
+    "mutation_rate": 0.1,
+    "elitism": 0,
+    "pairs": 5,
+    "never_reached": "zero",
+    "seed": 0,
+    "train_seed": 0,
+    "train": {},
+    "synthetic": {"target": {}, "scale": 10.0},  # target filled from PAPER_GA_PARAMS
+}
+"""Every GA config field and its default; see docs/ga.md for what each one means."""
+
+
+_ALLOWED = ", ".join(SEARCHED_PARAMS)
+
+
+class GAConfigError(ValueError):
+    """A GA config field has the wrong type or lies outside its allowed range; the message names it."""
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _int_field(cfg: dict[str, Any], name: str, lo: int, hi: int | None = None) -> None:
+    value = cfg[name]
+    allowed = f"in [{lo}, {hi})" if hi is not None else f">= {lo}"
+    if not _is_int(value) or value < lo or (hi is not None and value >= hi):
+        raise GAConfigError(f"{name} = {value!r} must be an integer {allowed}")
+
+
+def _unit_field(cfg: dict[str, Any], name: str, lo: float = 0.0, hi: float = 1.0) -> None:
+    value = cfg[name]
+    if not _is_number(value) or not lo <= value <= hi:
+        raise GAConfigError(f"{name} = {value!r} must be a number in [{lo:g}, {hi:g}]")
+    cfg[name] = float(value)
+
+
+def _choice_field(cfg: dict[str, Any], name: str, choices: tuple[str, ...]) -> None:
+    if cfg[name] not in choices:
+        raise GAConfigError(f"{name} = {cfg[name]!r} must be one of: {', '.join(choices)}")
+
+
+def _is_milli(value: float) -> bool:
+    return abs(value * 1000 - round(value * 1000)) < 1e-9
+
+
+def _searched(cfg: dict[str, Any]) -> list[str]:
+    searched = cfg["searched"]
+    if isinstance(searched, str):
+        searched = [searched]
+    if not isinstance(searched, list) or not searched:
+        raise GAConfigError(f"searched = {searched!r} must be a non-empty list of: {_ALLOWED}")
+    unknown = [name for name in searched if name not in SEARCHED_PARAMS]
+    if unknown:
+        raise GAConfigError(f"searched: unknown parameter(s) {unknown}; allowed: {_ALLOWED}")
+    if len(set(searched)) != len(searched):
+        raise GAConfigError(f"searched = {searched!r} lists a parameter twice")
+    # The chromosome always follows the paper's order, whatever order the file lists them in.
+    return [name for name in SEARCHED_PARAMS if name in searched]
+
+
+def _bounds(cfg: dict[str, Any]) -> dict[str, list[float]]:
+    given = cfg["bounds"]
+    if not isinstance(given, dict):
+        raise GAConfigError(f"bounds = {given!r} must be a mapping parameter -> [lo, hi]")
+    extra = sorted(set(given) - set(cfg["searched"]))
+    if extra:
+        raise GAConfigError(f"bounds: {', '.join(extra)} not searched; bounds apply to searched ones only")
+    bounds = {}
+    for name in cfg["searched"]:
+        pair = given.get(name, [0.0, 1.0])
+        if (not isinstance(pair, (list, tuple)) or len(pair) != 2
+                or not all(_is_number(v) for v in pair)):
+            raise GAConfigError(f"bounds.{name} = {pair!r} must be a pair [lo, hi] of numbers")
+        lo, hi = float(pair[0]), float(pair[1])
+        if not 0.0 <= lo < hi <= 1.0:
+            raise GAConfigError(f"bounds.{name} = {pair!r} must satisfy 0 <= lo < hi <= 1")
+        if not (_is_milli(lo) and _is_milli(hi)):
+            raise GAConfigError(f"bounds.{name} = {pair!r}: lo and hi must have at most three decimals")
+        bounds[name] = [round(lo, 3), round(hi, 3)]
+    return bounds
+
+
+def _fixed(cfg: dict[str, Any]) -> dict[str, float]:
+    given = cfg["fixed"]
+    if not isinstance(given, dict):
+        raise GAConfigError(f"fixed = {given!r} must be a mapping parameter -> value")
+    unknown = sorted(set(given) - set(SEARCHED_PARAMS))
+    if unknown:
+        raise GAConfigError(f"fixed: unknown parameter(s) {unknown}; allowed: {_ALLOWED}")
+    searched = sorted(set(given) & set(cfg["searched"]))
+    if searched:
+        raise GAConfigError(f"fixed: {', '.join(searched)} is searched; fix only parameters not searched")
+    fixed = {}
+    for name in SEARCHED_PARAMS:
+        if name in cfg["searched"]:
+            continue
+        value = given.get(name, ORIGINAL_PARAMS[name])
+        if not _is_number(value) or not 0.0 <= value <= 1.0:
+            raise GAConfigError(f"fixed.{name} = {value!r} must be a number in [0, 1]")
+        fixed[name] = float(value)
+    return fixed
+
+
+def _train(cfg: dict[str, Any]) -> dict[str, Any]:
+    train = cfg["train"]
+    if not isinstance(train, dict):
+        raise GAConfigError(f"train = {train!r} must be a mapping of training options")
+    clash = sorted(set(train) & ({"seed"} | set(SEARCHED_PARAMS)))
+    if clash:
+        raise GAConfigError(
+            f"train: {', '.join(clash)} may not be set here: the GA sets the six parameters "
+            "(searched ones decoded, others from `fixed`) and the seed (from `train_seed`)")
+    # Fail at init, not after hours of training: build the config the first evaluation will build.
+    try:
+        TrainConfig.from_dict({**train, **ORIGINAL_PARAMS, "seed": cfg["train_seed"]})
+    except ConfigError as err:
+        raise GAConfigError(f"train: {err}") from None
+    return dict(train)
+
+
+def _synthetic(cfg: dict[str, Any]) -> dict[str, Any]:
+    given = cfg["synthetic"]
+    if not isinstance(given, dict) or set(given) - {"target", "scale"}:
+        raise GAConfigError(f"synthetic = {given!r} must be a mapping with keys target, scale")
+    target = given.get("target", {})
+    if not isinstance(target, dict) or set(target) - set(cfg["searched"]):
+        raise GAConfigError(f"synthetic.target = {target!r} must map searched parameters to values")
+    filled = {name: target.get(name, PAPER_GA_PARAMS[name]) for name in cfg["searched"]}
+    for name, value in filled.items():
+        if not _is_number(value):
+            raise GAConfigError(f"synthetic.target.{name} = {value!r} must be a number")
+    scale = given.get("scale", DEFAULTS["synthetic"]["scale"])
+    if not _is_number(scale) or scale <= 0:
+        raise GAConfigError(f"synthetic.scale = {scale!r} must be a number > 0")
+    return {"target": {k: float(v) for k, v in filled.items()}, "scale": float(scale)}
+
+
+def validate_ga_config(raw: dict[str, Any]) -> dict[str, Any]:
+    """Return a full, validated copy of ``raw`` with defaults filled; raise GAConfigError."""
+    if not isinstance(raw, dict):
+        raise GAConfigError(f"the GA config must be a mapping, not {type(raw).__name__}")
+    unknown = sorted(set(raw) - set(DEFAULTS))
+    if unknown:
+        raise GAConfigError(f"unknown GA config field(s): {', '.join(unknown)}; "
+                            f"allowed: {', '.join(DEFAULTS)}")
+    cfg = copy.deepcopy(DEFAULTS)
+    cfg.update(copy.deepcopy(raw))
+    _choice_field(cfg, "scheme", SCHEMES)
+    _choice_field(cfg, "decoding", DECODINGS)
+    _choice_field(cfg, "never_reached", NEVER_REACHED)
+    _int_field(cfg, "population_size", 2)
+    _int_field(cfg, "generations", 1)
+    _int_field(cfg, "elitism", 0, cfg["population_size"])
+    _int_field(cfg, "pairs", 1)
+    _int_field(cfg, "seed", 0)
+    _int_field(cfg, "train_seed", 0)
+    if cfg["scheme"] == "steady_state" and cfg["elitism"]:
+        raise GAConfigError("elitism applies to the generational scheme only; steady_state keeps the "
+                            "best by construction (set elitism: 0)")
+    _unit_field(cfg, "selection_pressure", 1.0, 2.0)
+    _unit_field(cfg, "crossover_swap_prob")
+    _unit_field(cfg, "mutation_rate")
+    cfg["searched"] = _searched(cfg)
+    cfg["bounds"] = _bounds(cfg)
+    cfg["fixed"] = _fixed(cfg)
+    cfg["train"] = _train(cfg)
+    cfg["synthetic"] = _synthetic(cfg)
+    return cfg
+
+
+def load_ga_config(path_or_dict: str | os.PathLike[str] | dict[str, Any]) -> dict[str, Any]:
+    """Read a GA config (a mapping, or a .json / .yaml / .yml file) and validate it, defaults filled."""
+    if isinstance(path_or_dict, dict):
+        return validate_ga_config(path_or_dict)
+    path = Path(path_or_dict)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise GAConfigError(f"cannot read GA config {path}: {err.strerror}") from None
+    try:
+        raw = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
+    except (json.JSONDecodeError, yaml.YAMLError) as err:
+        kind = "JSON" if path.suffix == ".json" else "YAML"
+        raise GAConfigError(f"GA config {path} is not valid {kind}: {err}") from None
+    try:
+        return validate_ga_config(raw if raw is not None else {})
+    except GAConfigError as err:
+        raise GAConfigError(f"{path}: {err}") from None
+
+
+def evaluations_in_generation(config: dict[str, Any], generation: int) -> int:
+    """How many ``gaher ga evaluate`` jobs generation ``generation`` has (cache hits included).
+
+    Generations are numbered 0 .. generations-1; generation 0 is the random initial population.
+    """
+    cfg = validate_ga_config(config)
+    if not _is_int(generation) or not 0 <= generation < cfg["generations"]:
+        raise GAConfigError(f"generation = {generation!r} must be an integer in [0, {cfg['generations']})")
+    if cfg["scheme"] == "steady_state" and generation > 0:
+        return 2 * cfg["pairs"]
+    return cfg["population_size"]

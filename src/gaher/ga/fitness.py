@@ -1,0 +1,113 @@
+"""Fitness from a trainer's run.json, and the checks that make it trustworthy.
+
+A run that cannot be read, failed, or was trained with other parameters stops the GA step with
+an error naming the run directory: the original code silently reused the previous result when a
+training crashed, and that must never happen here.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+from gaher.ga.population import GAError, Outcome
+
+
+def _is_count(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 1
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _same(a: Any, b: Any) -> bool:
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    if _is_number(a) and _is_number(b):
+        return math.isclose(a, b, rel_tol=0.0, abs_tol=1e-9)
+    return bool(a == b)
+
+
+def read_run_json(run_dir: str | os.PathLike[str], individual_id: str) -> dict[str, Any]:
+    """The parsed ``run_dir/run.json``, or a GAError that names the run and the individual."""
+    path = Path(run_dir) / "run.json"
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise GAError(f"run {run_dir} (individual {individual_id}): no run.json; "
+                      "the training did not finish") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise GAError(f"run {run_dir} (individual {individual_id}): unreadable run.json: {err}") from None
+    if not isinstance(record, dict):
+        raise GAError(f"run {run_dir} (individual {individual_id}): run.json is not a JSON object")
+    return record
+
+
+def fitness_of_run(record: dict[str, Any], never_reached: str, where: str) -> float:
+    """1 / epochs_to_threshold; 0 for a diverged run; a never-reached run per ``never_reached``
+    ('zero': 0, 'one_over_max': 1 / the run's max epochs, as the original code did)."""
+    status = record.get("status")
+    if status == "diverged":
+        return 0.0
+    if status != "ok":
+        raise GAError(f"{where}: status {status!r}, expected 'ok' or 'diverged'")
+    epochs = record.get("epochs_to_threshold")
+    if epochs is None:
+        if never_reached == "zero":
+            return 0.0
+        max_epochs = record.get("config", {}).get("epochs")
+        if not _is_count(max_epochs):
+            raise GAError(f"{where}: config.epochs = {max_epochs!r} is not a positive integer")
+        return 1.0 / max_epochs
+    if not _is_count(epochs):
+        raise GAError(f"{where}: epochs_to_threshold = {epochs!r} is not a positive integer or null")
+    return 1.0 / epochs
+
+
+def run_outcome(run_dir: str | os.PathLike[str], individual: dict[str, Any],
+                config: dict[str, Any]) -> Outcome:
+    """The outcome of a trained individual, after checking its run really trained its parameters."""
+    ident = individual["id"]
+    where = f"run {run_dir} (individual {ident})"
+    record = read_run_json(run_dir, ident)
+    status = record.get("status")
+    if status == "error":
+        raise GAError(f"{where} failed (status 'error'): {record.get('message') or 'no message'}")
+    if status == "cached":
+        raise GAError(f"{where}: run.json is a cache stub, but this individual had to be trained")
+    run_config = record.get("config")
+    if not isinstance(run_config, dict):
+        raise GAError(f"{where}: run.json has no config")
+    expected = {**config["train"], **individual["params"], "seed": config["train_seed"]}
+    for name, value in expected.items():
+        got = run_config.get(name, "<missing>")
+        if not _same(got, value):
+            raise GAError(f"{where}: the run was trained with {name} = {got!r}, "
+                          f"but individual {ident} has {name} = {value!r}")
+    return {
+        "status": status,
+        "fitness": fitness_of_run(record, config["never_reached"], where),
+        "epochs_to_threshold": record.get("epochs_to_threshold"),
+        "env_steps_to_threshold": record.get("env_steps_to_threshold"),
+        "run": str(run_dir),
+    }
+
+
+def cached_stub(individual: dict[str, Any]) -> dict[str, Any]:
+    """The run.json that ``gaher ga evaluate`` writes, instead of training, for a cached individual."""
+    return {"status": "cached", "cached_from": individual["cached_from"], "individual": individual["id"]}
+
+
+def check_cached_stub(run_dir: str | os.PathLike[str], individual: dict[str, Any]) -> None:
+    """Refuse a cached individual's run directory unless it holds the stub written for it."""
+    record = read_run_json(run_dir, individual["id"])
+    if record.get("status") == "error":
+        raise GAError(f"run {run_dir} (individual {individual['id']}) failed (status 'error'): "
+                      f"{record.get('message') or 'no message'}")
+    if record != cached_stub(individual):
+        raise GAError(f"run {run_dir}: expected the cache stub {cached_stub(individual)}, found "
+                      f"status {record.get('status')!r} for {record.get('individual')!r}")
