@@ -16,19 +16,13 @@ from typing import Any
 import yaml
 
 from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS, ConfigError, TrainConfig
+from gaher.published import PAPER_TABLE1
 
 SCHEMES: tuple[str, ...] = ("generational", "steady_state")
 DECODINGS: tuple[str, ...] = ("paper", "original")
 NEVER_REACHED: tuple[str, ...] = ("zero", "one_over_max")
 
-PAPER_GA_PARAMS: dict[str, float] = {
-    "polyak": 0.184,
-    "gamma": 0.88,
-    "q_lr": 0.001,
-    "pi_lr": 0.001,
-    "random_eps": 0.055,
-    "noise_eps": 0.774,
-}
+PAPER_GA_PARAMS: dict[str, float] = {name: found for name, (_, found) in PAPER_TABLE1.items()}
 """The paper's Table 1 GA column: the default target of the synthetic fitness."""
 
 DEFAULTS: dict[str, Any] = {

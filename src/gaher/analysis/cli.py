@@ -1,0 +1,193 @@
+"""``gaher analysis ...``: the steps the aggregate, plot and paper rules call, one process each.
+
+Aggregation commands read raw logs and write tidy CSVs; table, numbers and plot commands read
+only those CSVs. Every output is written atomically; ``--out`` may be given several times (the
+format follows the suffix: .csv/.md/.tex for tables, .pdf/.png for figures).
+Exit codes: 0 success, 2 a usage error or an unreadable or inconsistent input (message on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import pandas as pd
+
+from gaher.analysis import logs, tables
+from gaher.analysis.logs import COMPARE, FAMILIES, LogError
+from gaher.analysis.statistics import curve_intervals
+from gaher.io import write_text_atomic
+
+CURVE_KEYS = ["task", "level", "group", "method", "ga_seed", "polyak", "stop_at"]
+"""The groups of a curve summary: one line of a figure each."""
+
+
+def _aggregate_runs(args: argparse.Namespace) -> int:
+    runs, curves = logs.load_runs(args.runs, args.family)
+    tables.write_csv(runs, args.runs_out)
+    tables.write_csv(curves, args.curves_out)
+    return 0
+
+
+def _aggregate_ga(args: argparse.Namespace) -> int:
+    progress, best = logs.load_ga(args.assessed, args.best)
+    tables.write_csv(progress, args.progress_out)
+    tables.write_csv(best, args.best_out)
+    return 0
+
+
+def summarise_curves(curves: pd.DataFrame, family: str, seed: int, n_resamples: int,
+                     confidence: float) -> pd.DataFrame:
+    """Mean curves with intervals per variant (level 'variant'); for compare runs also per method,
+    pooled over its GA runs (level 'method', as in the paper's Figures 2b, 3b and 4)."""
+    levels = [curves.assign(level="variant", group=curves["variant"])]
+    if family == COMPARE:
+        levels.append(curves.assign(level="method", group=curves["method"], ga_seed=pd.NA, polyak=float("nan")))
+    frame = pd.concat(levels, ignore_index=True).astype({"ga_seed": "Int64"})
+    return curve_intervals(frame, CURVE_KEYS, seed, n_resamples, confidence)
+
+
+def _summarise(args: argparse.Namespace) -> int:
+    summary = summarise_curves(tables.read_table(args.curves), args.family, args.seed, args.resamples,
+                               args.confidence)
+    tables.write_csv(summary, args.out)
+    return 0
+
+
+def _write_table(long: pd.DataFrame, display: Callable[..., pd.DataFrame], outs: list[Path],
+                 raw_columns: tuple[str, ...] = ()) -> None:
+    writers = {
+        ".csv": lambda path: tables.write_csv(long, path),
+        ".md": lambda path: write_text_atomic(path, tables.render_markdown(display(long))),
+        ".tex": lambda path: write_text_atomic(path, tables.render_latex(display(long, tex=True), raw_columns)),
+    }
+    for path in outs:
+        if path.suffix not in writers:
+            raise LogError(f"--out {path}: a table is written as .csv, .md or .tex")
+        writers[path.suffix](path)
+
+
+def _table_params(args: argparse.Namespace) -> int:
+    long = tables.params_table(tables.read_table(args.best), tables.read_table(args.runs))
+    _write_table(long, tables.params_display, args.out, raw_columns=("Parameter",))
+    return 0
+
+
+def _table_epochs(args: argparse.Namespace) -> int:
+    long = tables.epochs_table(tables.read_table(args.runs), args.seed, args.resamples, args.confidence)
+
+    def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
+        return tables.epochs_display(frame)
+
+    _write_table(long, display, args.out)
+    return 0
+
+
+def _numbers(args: argparse.Namespace) -> int:
+    from gaher.analysis.numbers import numbers_tex, report_numbers
+
+    numbers = report_numbers(
+        tables.read_table(args.tau_runs), tables.read_table(args.compare_runs), tables.read_table(args.ga_best),
+        tables.read_table(args.ga_progress), tables.read_table(args.epochs), args.scale_note, args.resamples,
+        args.confidence)
+    write_text_atomic(args.out, numbers_tex(numbers))
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from gaher.analysis import plots
+
+    for path in [*args.out, *getattr(args, "env_steps_out", [])]:
+        if path.suffix not in (".pdf", ".png"):
+            raise LogError(f"{path}: a figure is written as .pdf or .png")
+    table = tables.read_table(args.table)
+    if args.command == "plot-ga-progress":
+        plots.save_figure(plots.plot_ga_progress(table, args.scale_note), args.out)
+        return 0
+    draw = {"plot-tau-sweep": plots.plot_tau_sweep, "plot-polyak-gamma": plots.plot_polyak_gamma,
+            "plot-all-params": plots.plot_all_params}[args.command]
+    for axis, outs in (("epochs", args.out), ("env_steps", args.env_steps_out)):
+        if outs:
+            plots.save_figure(draw(table, axis, args.scale_note), outs)
+    return 0
+
+
+def _bootstrap_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--resamples", type=int, default=2000, help="bootstrap resamples")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the bootstrap Generators")
+    parser.add_argument("--confidence", type=float, default=0.95, help="interval coverage")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="gaher analysis", description="Tables and figures from raw logs "
+                                     "(docs/analysis.md).")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("aggregate-runs", help="run directories -> per-run table and per-epoch curves")
+    p.add_argument("--family", required=True, choices=FAMILIES)
+    p.add_argument("--runs", nargs="*", default=[], help="run directories or their run.json")
+    p.add_argument("--runs-out", required=True, type=Path, help="runs CSV to write")
+    p.add_argument("--curves-out", required=True, type=Path, help="curves CSV to write")
+    p.set_defaults(func=_aggregate_runs)
+
+    p = sub.add_parser("aggregate-ga", help="GA population files -> per-generation progress and best table")
+    p.add_argument("--assessed", nargs="*", default=[], help="every genNNN.assessed.json of the GA runs")
+    p.add_argument("--best", nargs="*", default=[], help="the best.json of each GA run")
+    p.add_argument("--progress-out", required=True, type=Path)
+    p.add_argument("--best-out", required=True, type=Path)
+    p.set_defaults(func=_aggregate_ga)
+
+    p = sub.add_parser("summarise-curves", help="curves CSV -> mean and bootstrap interval per line and epoch")
+    p.add_argument("--curves", required=True, type=Path)
+    p.add_argument("--family", required=True, choices=FAMILIES)
+    _bootstrap_args(p)
+    p.add_argument("--out", required=True, type=Path)
+    p.set_defaults(func=_summarise)
+
+    p = sub.add_parser("table-params", help="Table 1: original vs GA-found parameters, beside the paper's")
+    p.add_argument("--best", required=True, type=Path, help="GA best CSV (aggregate-ga)")
+    p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
+    p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
+    p.set_defaults(func=_table_params)
+
+    p = sub.add_parser("table-epochs", help="epochs and env steps to the threshold, beside the follow-up's")
+    p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
+    _bootstrap_args(p)
+    p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
+    p.set_defaults(func=_table_epochs)
+
+    p = sub.add_parser("numbers", help="the report's numbers as LaTeX macros")
+    for name in ("tau-runs", "compare-runs", "ga-best", "ga-progress", "epochs"):
+        p.add_argument(f"--{name}", required=True, type=Path)
+    p.add_argument("--scale-note", required=True)
+    p.add_argument("--resamples", type=int, required=True, help="as given to the table and summary steps")
+    p.add_argument("--confidence", type=float, required=True, help="as given to the table and summary steps")
+    p.add_argument("--out", required=True, type=Path, help="numbers.tex to write")
+    p.set_defaults(func=_numbers)
+
+    for name, table, text in (("plot-tau-sweep", "summary", "Figure 1: success per polyak value"),
+                              ("plot-polyak-gamma", "summary", "Figures 2-3: GA over polyak and gamma"),
+                              ("plot-all-params", "summary", "Figure 4: GA over all six parameters"),
+                              ("plot-ga-progress", "progress", "fitness per generation of each GA run")):
+        p = sub.add_parser(name, help=text)
+        p.add_argument(f"--{table}", dest="table", required=True, type=Path, help=f"{table} CSV")
+        p.add_argument("--scale-note", required=True, help="the config's scale_note, shown in the title")
+        p.add_argument("--out", type=Path, action="append", default=[], help=".pdf or .png"
+                       + (" against epochs, as in the paper" if table == "summary" else ""))
+        if table == "summary":
+            p.add_argument("--env-steps-out", type=Path, action="append", default=[],
+                           help=".pdf or .png of the same figure against env steps (comparable across worker counts)")
+        p.set_defaults(func=_plot)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run one analysis step; return the exit code (see the module docstring)."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (LogError, ValueError, KeyError) as err:
+        print(f"gaher analysis {args.command}: error: {err}", file=sys.stderr)
+        return 2

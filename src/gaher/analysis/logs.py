@@ -1,0 +1,219 @@
+"""Read raw logs (run directories, GA population files) into tidy pandas frames.
+
+The only module that knows the raw-log layout of docs/architecture.md and docs/ga.md. Where a
+run came from (its experiment variant, its GA run) is read from its place in the layout; what
+it trained (task, seed, parameters) from its own run.json.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from gaher.analysis.metrics import to_threshold
+from gaher.config import SEARCHED_PARAMS
+from gaher.ga.population import GAError, check_file
+
+TAU_SWEEP = "tau_sweep"
+COMPARE = "compare"
+FAMILIES: tuple[str, ...] = (TAU_SWEEP, COMPARE)
+"""Run families: runs/tau_sweep/{task}/polyak{p}/seed{s}/ and runs/compare/{task}/{variant}/seed{s}/."""
+
+ORIGINAL = "original"
+"""The compare variant trained with baselines' parameters; GA variants are '{experiment}-ga{seed}'."""
+
+RUN_COLUMNS: tuple[str, ...] = (
+    "family", "task", "variant", "method", "ga_seed", "seed", "status", "epochs_to_threshold",
+    "env_steps_to_threshold", "epochs_run", "max_epochs", "stop_at", "workers", *SEARCHED_PARAMS, "run_dir",
+)
+CURVE_COLUMNS: tuple[str, ...] = ("family", "task", "variant", "method", "ga_seed", "seed", "polyak", "stop_at",
+                                  "epoch", "env_steps", "success")
+GA_PROGRESS_COLUMNS: tuple[str, ...] = (
+    "experiment", "task", "ga_seed", "generation", "individuals", "trained", "cached", "best_fitness",
+    "mean_fitness", "population_mean_fitness", "population_best_fitness", "best_so_far",
+)
+GA_BEST_COLUMNS: tuple[str, ...] = (
+    "experiment", "task", "ga_seed", "id", "generation", "fitness", "epochs_to_threshold",
+    "env_steps_to_threshold", "trainings", "generations", "searched", *SEARCHED_PARAMS,
+)
+
+INT_COLUMNS: tuple[str, ...] = (
+    "ga_seed", "seed", "epochs_to_threshold", "env_steps_to_threshold", "epochs_run", "max_epochs", "workers",
+    "generation", "generations", "trainings", "individuals", "trained", "cached",
+)
+"""Integer columns of the tidy tables; nullable (Int64), so a run that never reached the threshold
+has an empty cell, not a float NaN that turns every other count into '6.0'."""
+
+_VARIANT = re.compile(r"(?P<experiment>.+)-ga(?P<ga_seed>\d+)")
+_GA_DIR = re.compile(r"(?:^|/)ga/(?P<experiment>[^/]+)/(?P<task>[^/]+)/ga(?P<ga_seed>\d+)$")
+_USABLE = ("ok", "diverged")
+
+
+def with_int_columns(frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` with its INT_COLUMNS as nullable integers."""
+    return frame.astype({c: "Int64" for c in INT_COLUMNS if c in frame.columns})
+
+
+class LogError(ValueError):
+    """A raw log is missing, unreadable or inconsistent; the message names the file."""
+
+
+def run_dir(path: str | os.PathLike[str]) -> Path:
+    """The run directory of ``path``, which may name the directory or its run.json."""
+    path = Path(path)
+    return path.parent if path.name == "run.json" else path
+
+
+def read_json(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """A JSON object from ``path``, or a LogError naming the file."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise LogError(f"cannot read {path}: {err}") from None
+    if not isinstance(data, dict):
+        raise LogError(f"{path} does not hold a JSON object")
+    return data
+
+
+def parse_variant(variant: str) -> tuple[str, int | None]:
+    """'original' -> ('original', None); 'polyak_gamma-ga3' -> ('polyak_gamma', 3)."""
+    if variant == ORIGINAL:
+        return ORIGINAL, None
+    match = _VARIANT.fullmatch(variant)
+    if match is None:
+        raise LogError(f"compare variant {variant!r} is neither {ORIGINAL!r} nor '<experiment>-ga<seed>'")
+    return match["experiment"], int(match["ga_seed"])
+
+
+def _read_progress(directory: Path, record: dict[str, Any]) -> pd.DataFrame:
+    path = directory / "progress.csv"
+    if record.get("epochs_run") == 0 and not path.exists():
+        # A run that diverged in its first epoch logged no epoch at all.
+        return pd.DataFrame({"epoch": [], "env_steps": [], "success": []})
+    try:
+        frame = pd.read_csv(path, usecols=["epoch", "env_steps", "test/success_rate"])
+    except (OSError, ValueError) as err:
+        raise LogError(f"cannot read {path}: {err}") from None
+    return frame.rename(columns={"test/success_rate": "success"})
+
+
+def _run_row(directory: Path, family: str) -> tuple[dict[str, Any], pd.DataFrame]:
+    record = read_json(directory / "run.json")
+    status = record.get("status")
+    if status not in _USABLE:
+        raise LogError(f"{directory}: status {status!r}; a {family} run must be one of {_USABLE}")
+    config = record.get("config") or {}
+    variant = directory.parent.name
+    method, ga_seed = parse_variant(variant) if family == COMPARE else (TAU_SWEEP, None)
+    progress = _read_progress(directory, record)
+    stop_at = float(record["stop_at"])
+    epoch, steps = to_threshold(progress["epoch"], progress["env_steps"], progress["success"], stop_at)
+    if (epoch, steps) != (record.get("epochs_to_threshold"), record.get("env_steps_to_threshold")):
+        raise LogError(f"{directory}: progress.csv first reaches {stop_at} at epoch {epoch} ({steps} steps), "
+                       f"run.json says {record.get('epochs_to_threshold')} "
+                       f"({record.get('env_steps_to_threshold')} steps)")
+    row = {
+        "family": family, "task": config["task"], "variant": variant, "method": method, "ga_seed": ga_seed,
+        "seed": config["seed"], "status": status, "epochs_to_threshold": epoch, "env_steps_to_threshold": steps,
+        "epochs_run": len(progress), "max_epochs": config.get("epochs"), "stop_at": stop_at,
+        "workers": config.get("workers"), **{name: config[name] for name in SEARCHED_PARAMS},
+        "run_dir": directory.as_posix(),
+    }
+    curve = progress.assign(**{k: row[k] for k in CURVE_COLUMNS if k in row})
+    return row, curve
+
+
+def load_runs(paths: Iterable[str | os.PathLike[str]], family: str) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(runs, curves) of the training runs at ``paths`` (run dirs or their run.json).
+
+    runs: one row per run, RUN_COLUMNS; epochs and env steps to the threshold are recomputed from
+    progress.csv and must agree with run.json. curves: one row per run and epoch, CURVE_COLUMNS.
+    """
+    if family not in FAMILIES:
+        raise LogError(f"unknown run family {family!r}; choose one of {FAMILIES}")
+    rows, curves = [], []
+    for path in paths:
+        row, curve = _run_row(run_dir(path), family)
+        rows.append(row)
+        curves.append(curve)
+    runs = pd.DataFrame(rows, columns=list(RUN_COLUMNS))
+    curve_frame = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame(columns=list(CURVE_COLUMNS))
+    order = ["task", "variant", "seed"]
+    runs = with_int_columns(runs).sort_values(order, kind="stable", ignore_index=True)
+    curve_frame = with_int_columns(curve_frame[list(CURVE_COLUMNS)])
+    return runs, curve_frame.sort_values([*order, "epoch"], kind="stable", ignore_index=True)
+
+
+def _ga_location(directory: Path) -> tuple[str, str, int]:
+    match = _GA_DIR.search(directory.as_posix())
+    if match is None:
+        raise LogError(f"{directory} is not a GA run directory .../ga/<experiment>/<task>/ga<seed>")
+    return match["experiment"], match["task"], int(match["ga_seed"])
+
+
+def _read_assessed(path: Path) -> dict[str, Any]:
+    try:
+        return check_file(read_json(path), "assessed", str(path))
+    except GAError as err:
+        raise LogError(str(err)) from None
+
+
+def _ga_progress_rows(experiment: str, task: str, ga_seed: int, files: list[dict[str, Any]]) -> list[dict]:
+    rows, best_so_far = [], -np.inf
+    for data in sorted(files, key=lambda f: f["generation"]):
+        fitness = np.array([ind["fitness"] for ind in data["individuals"]], dtype=float)
+        members = np.array([m["fitness"] for m in data["population"]], dtype=float)
+        best_so_far = max(best_so_far, float(fitness.max()))
+        rows.append({
+            "experiment": experiment, "task": task, "ga_seed": ga_seed, "generation": data["generation"],
+            "individuals": int(fitness.size), "trained": data["summary"]["trained"],
+            "cached": data["summary"]["cached"], "best_fitness": float(fitness.max()),
+            "mean_fitness": float(fitness.mean()), "population_mean_fitness": float(members.mean()),
+            "population_best_fitness": float(members.max()), "best_so_far": best_so_far,
+        })
+    return rows
+
+
+def load_ga(assessed: Iterable[str | os.PathLike[str]],
+            best: Iterable[str | os.PathLike[str]]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(progress, best) of the GA runs whose genNNN.assessed.json and best.json files are given.
+
+    progress: one row per GA run and generation, GA_PROGRESS_COLUMNS (fitness of the generation's
+    individuals, of the population after assessment, and the best so far). best: one row per GA
+    run, GA_BEST_COLUMNS, with the six parameters of its best individual and which were searched.
+    """
+    by_dir: dict[Path, list[dict[str, Any]]] = {}
+    for path in map(Path, assessed):
+        by_dir.setdefault(path.parent, []).append(_read_assessed(path))
+    progress, best_rows = [], []
+    for path in map(Path, best):
+        if path.parent not in by_dir:
+            raise LogError(f"{path}: no genNNN.assessed.json of its GA run was given")
+        files = by_dir.pop(path.parent)
+        experiment, path_task, ga_seed = _ga_location(path.parent)
+        config = files[0]["config"]
+        task = config["train"].get("task", path_task)
+        record = read_json(path)
+        progress.extend(_ga_progress_rows(experiment, task, ga_seed, files))
+        best_rows.append({
+            "experiment": experiment, "task": task, "ga_seed": ga_seed, "id": record["id"],
+            "generation": record["generation"], "fitness": record["fitness"],
+            "epochs_to_threshold": record.get("epochs_to_threshold"),
+            "env_steps_to_threshold": record.get("env_steps_to_threshold"), "trainings": record.get("trainings"),
+            "generations": len(files), "searched": ";".join(config["searched"]),
+            **{name: record["params"][name] for name in SEARCHED_PARAMS},
+        })
+    if by_dir:
+        raise LogError(f"assessed files without a best.json: {', '.join(sorted(map(str, by_dir)))}")
+    keys = ["experiment", "task", "ga_seed"]
+    progress_frame = pd.DataFrame(progress, columns=list(GA_PROGRESS_COLUMNS))
+    best_frame = pd.DataFrame(best_rows, columns=list(GA_BEST_COLUMNS))
+    return (with_int_columns(progress_frame).sort_values([*keys, "generation"], ignore_index=True),
+            with_int_columns(best_frame).sort_values(keys, ignore_index=True))

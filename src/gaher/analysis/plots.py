@@ -1,0 +1,207 @@
+"""The figures, drawn from the aggregated tables only (matplotlib's Agg and PDF canvases, no pyplot).
+
+Restyling a figure re-runs a plot rule and nothing upstream. Every figure states its task(s)
+in the panel titles and the scale note and seed count in its title; files are written
+atomically, with fixed metadata, so a re-run gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import textwrap
+from collections.abc import Sequence
+from pathlib import Path
+
+import pandas as pd
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+
+from gaher.analysis.logs import ORIGINAL
+from gaher.analysis.numbers import count_text
+from gaher.analysis.tables import METHOD_LABELS, fmt_number
+from gaher.io import write_bytes_atomic
+
+AXES: dict[str, str] = {"epochs": "epoch", "env_steps": "env_steps"}
+"""Figure x axis -> summary column: epochs as in the paper, env steps to compare across setups."""
+
+_XLABEL = {"epochs": "epoch", "env_steps": "env steps (all workers)"}
+_METADATA = {"pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
+             "png": {"Software": None}}
+_ORIGINAL_STYLE = {"color": "black", "linestyle": "--"}
+
+
+def save_figure(fig: Figure, paths: Sequence[str | os.PathLike[str]]) -> None:
+    """Save ``fig`` to each path (format from the suffix), each atomically.
+
+    The layout is solved once, at the first save, then frozen for the other formats.
+    """
+    for i, path in enumerate(map(Path, paths)):
+        if i == 1:
+            fig.set_layout_engine("none")
+        fmt = path.suffix.lstrip(".").lower()
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA.get(fmt))
+        write_bytes_atomic(path, buffer.getvalue())
+
+
+def _grid(n_rows: int, n_cols: int) -> tuple[Figure, list[list[Axes]]]:
+    fig = Figure(figsize=(4.6 * n_cols, 3.4 * max(n_rows, 1) + 0.8), layout="constrained")
+    axes = fig.subplots(max(n_rows, 1), n_cols, squeeze=False)
+    return fig, [list(row) for row in axes]
+
+
+def _empty(title: str, scale_note: str) -> Figure:
+    fig, axes = _grid(1, 1)
+    axes[0][0].text(0.5, 0.5, "no runs of this kind in this config", ha="center", va="center")
+    axes[0][0].set_axis_off()
+    _title(fig, title, scale_note)
+    return fig
+
+
+def _curve(ax: Axes, frame: pd.DataFrame, axis: str, label: str, **style: object) -> None:
+    frame = frame.sort_values("epoch")
+    x = frame[AXES[axis]]
+    (line,) = ax.plot(x, frame["mean"], label=label, linewidth=1.6, **style)
+    ax.fill_between(x, frame["low"], frame["high"], color=line.get_color(), alpha=0.18, linewidth=0)
+
+
+def _style_axes(ax: Axes, axis: str, title: str, threshold: float | None) -> None:
+    if threshold is not None:
+        ax.axhline(threshold, color="grey", linewidth=0.8, linestyle=":")
+    ax.set_title(title, fontsize=10)
+    ax.set_xlabel(_XLABEL[axis])
+    if axis == "epochs":
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_ylabel("test success rate")
+    ax.set_ylim(-0.03, 1.03)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+
+
+def _title(fig: Figure, text: str, scale_note: str) -> None:
+    """The figure's title and scale note, wrapped to the figure's width (a scale note can be long)."""
+    width = int(13 * fig.get_figwidth())
+    lines = [*textwrap.wrap(text, width), *textwrap.wrap(f"scale: {scale_note}", width)]
+    fig.suptitle("\n".join(lines), fontsize=10)
+
+
+def _curves_title(fig: Figure, summary: pd.DataFrame, what: str, scale_note: str, axis: str,
+                  per: str = "line") -> None:
+    """Title of a curve figure: what, x axis, seeds per line (from ``summary``'s variant-level
+    ``n``), the interval's coverage, the scale."""
+    seeds = count_text(summary[summary["level"] == "variant"].groupby(["task", "group"])["n"].max())
+    coverage = ", ".join(fmt_number(100 * c, 1) for c in sorted(summary["confidence"].unique()))
+    _title(fig, f"{what}: test success vs {_XLABEL[axis]}, mean over {seeds} seeds per {per}, "
+           f"{coverage}% bootstrap interval", scale_note)
+
+
+def _threshold(summary: pd.DataFrame) -> float | None:
+    values = summary["stop_at"].dropna().unique()
+    return float(values[0]) if len(values) == 1 else None
+
+
+def plot_tau_sweep(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure:
+    """The paper's Figure 1: one panel per task, one line per polyak value."""
+    title = "Polyak (tau) sweep"
+    if summary.empty:
+        return _empty(title, scale_note)
+    tasks = sorted(summary["task"].unique())
+    fig, axes = _grid(1, len(tasks))
+    for ax, task in zip(axes[0], tasks, strict=True):
+        frame = summary[summary["task"] == task]
+        for polyak, curve in frame.groupby("polyak", sort=True):
+            _curve(ax, curve, axis, f"polyak {fmt_number(polyak, 3)}")
+        _style_axes(ax, axis, task, _threshold(summary))
+    _curves_title(fig, summary, title, scale_note, axis)
+    return fig
+
+
+def _compare_tasks(summary: pd.DataFrame, experiment: str) -> list[str]:
+    return sorted(summary.loc[summary["method"] == experiment, "task"].unique())
+
+
+def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
+                      experiment: str = "polyak_gamma") -> Figure:
+    """The paper's Figures 2-3, one row per task: (a) each GA run's best parameters vs the original,
+    (b) all GA runs pooled vs the original."""
+    title = f"GA over polyak and gamma ({experiment})"
+    tasks = _compare_tasks(summary, experiment)
+    if not tasks:
+        return _empty(title, scale_note)
+    fig, axes = _grid(len(tasks), 2)
+    for (ax_a, ax_b), task in zip(axes, tasks, strict=True):
+        frame = summary[summary["task"] == task]
+        variants = frame[(frame["level"] == "variant") & (frame["method"] == experiment)]
+        original = frame[(frame["level"] == "variant") & (frame["method"] == ORIGINAL)]
+        for ga_seed, curve in variants.groupby("ga_seed", sort=True):
+            _curve(ax_a, curve, axis, f"GA run {ga_seed}")
+        pooled = frame[(frame["level"] == "method") & (frame["method"] == experiment)]
+        _curve(ax_b, pooled, axis, f"average of {variants['ga_seed'].nunique()} GA runs")
+        for ax in (ax_a, ax_b):
+            if not original.empty:
+                _curve(ax, original, axis, "original", **_ORIGINAL_STYLE)
+        _style_axes(ax_a, axis, f"(a) {task}: each GA run's best vs original", _threshold(summary))
+        _style_axes(ax_b, axis, f"(b) {task}: their average vs original", _threshold(summary))
+    used = summary[summary["task"].isin(tasks) & summary["method"].isin([experiment, ORIGINAL])]
+    _curves_title(fig, used, title, scale_note, axis)
+    return fig
+
+
+def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experiment: str = "all") -> Figure:
+    """The paper's Figure 4: one panel per task, the original vs the GA-found parameters (all GA
+    runs of the task pooled)."""
+    title = f"GA over all six parameters ({experiment})"
+    tasks = _compare_tasks(summary, experiment)
+    if not tasks:
+        return _empty(title, scale_note)
+    n_cols = min(len(tasks), 3)
+    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols)
+    flat = [ax for row in axes for ax in row]
+    pooled = summary[summary["level"] == "method"]
+    for ax, task in zip(flat, tasks, strict=False):
+        frame = pooled[pooled["task"] == task]
+        ga = frame[frame["method"] == experiment]
+        n_runs = summary.loc[(summary["task"] == task) & (summary["level"] == "variant")
+                             & (summary["method"] == experiment), "ga_seed"].nunique()
+        _curve(ax, ga, axis, f"GA-found ({n_runs} GA runs)")
+        original = frame[frame["method"] == ORIGINAL]
+        if not original.empty:
+            _curve(ax, original, axis, "original", **_ORIGINAL_STYLE)
+        _style_axes(ax, axis, task, _threshold(summary))
+    for ax in flat[len(tasks):]:
+        ax.set_axis_off()
+    used = summary[summary["task"].isin(tasks) & summary["method"].isin([experiment, ORIGINAL])]
+    _curves_title(fig, used, title, scale_note, axis, "parameter set (GA-found: all GA runs of a task pooled)")
+    return fig
+
+
+def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
+    """Beyond the paper: best-so-far and population-mean fitness per generation, one panel per
+    GA experiment and task, one colour per GA run."""
+    title = "GA progress"
+    if progress.empty:
+        return _empty(title, scale_note)
+    panels = sorted(progress.groupby(["experiment", "task"]).groups)
+    n_cols = min(len(panels), 3)
+    fig, axes = _grid(-(-len(panels) // n_cols), n_cols)
+    flat = [ax for row in axes for ax in row]
+    for ax, (experiment, task) in zip(flat, panels, strict=False):
+        frame = progress[(progress["experiment"] == experiment) & (progress["task"] == task)]
+        for i, (ga_seed, run) in enumerate(frame.groupby("ga_seed", sort=True)):
+            color = f"C{i % 10}"
+            ax.plot(run["generation"], run["best_so_far"], color=color, label=f"GA run {ga_seed}: best so far")
+            ax.plot(run["generation"], run["population_mean_fitness"], color=color, linestyle=":",
+                    label=f"GA run {ga_seed}: population mean")
+        ax.set_title(f"{task}: {METHOD_LABELS.get(experiment, experiment)}", fontsize=10)
+        ax.set_xlabel("generation")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_ylabel("fitness (1 / epochs to threshold)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, loc="lower right")
+    for ax in flat[len(panels):]:
+        ax.set_axis_off()
+    runs = count_text(progress.groupby(["experiment", "task"])["ga_seed"].nunique())
+    _title(fig, f"{title}: fitness per generation, {runs} GA runs per panel (one training seed each)", scale_note)
+    return fig

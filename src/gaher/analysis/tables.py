@@ -1,0 +1,222 @@
+"""Table 1 (parameters) and the epochs table: tidy CSV, and Markdown / LaTeX renderings of it.
+
+Tables read the aggregated CSVs (never raw logs) and put the published numbers of
+:mod:`gaher.published` in columns beside ours.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+from gaher.analysis.logs import ORIGINAL, with_int_columns
+from gaher.analysis.metrics import reached
+from gaher.analysis.statistics import bootstrap_mean_ci, rng_for
+from gaher.io import write_text_atomic
+from gaher.published import FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
+
+METHOD_LABELS: dict[str, str] = {
+    ORIGINAL: "original (baselines)",
+    "polyak_gamma": "GA over polyak, gamma",
+    "all": "GA over all six",
+}
+"""How the tables name a compare method (the experiments of the paper's Figures 2-4)."""
+
+PARAM_LABELS: dict[str, tuple[str, str]] = {
+    "gamma": ("gamma", r"$\gamma$"),
+    "polyak": ("polyak (tau)", r"$\tau$ (polyak)"),
+    "q_lr": ("Q_lr (critic)", r"$\alpha_{critic}$ (Q\_lr)"),
+    "pi_lr": ("pi_lr (actor)", r"$\alpha_{actor}$ (pi\_lr)"),
+    "random_eps": ("random_eps", r"$\epsilon$ (random\_eps)"),
+    "noise_eps": ("noise_eps", r"$\eta$ (noise\_eps)"),
+}
+"""Parameter -> (Markdown label, LaTeX label), in the order of the paper's Table 1."""
+
+_NA = "n/a"
+
+PARAMS_COLUMNS = ["experiment", "task", "ga_seed", "parameter", "searched", "original", "ga", "fitness",
+                  "paper_original", "paper_ga"]
+PARAMS_DISPLAY_COLUMNS = ["GA experiment", "Task", "Parameter", "Original", "GA (best run)",
+                          "GA runs: median [min, max]", "GA runs", "Paper original", "Paper GA"]
+EPOCHS_COLUMNS = ["task", "level", "group", "method", "ga_runs", "runs", "reached", "epochs_mean", "epochs_low",
+                  "epochs_high", "env_steps_mean", "env_steps_low", "env_steps_high", "max_epochs", "stop_at",
+                  "followup_epochs", "followup_note"]
+EPOCHS_DISPLAY_COLUMNS = ["Task", "Parameters", "Reached", "Epochs to threshold", "Env steps to threshold",
+                          "Follow-up (epochs)"]
+
+
+def read_table(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """An aggregated CSV, with its integer columns as nullable integers (empty cells are NA)."""
+    return with_int_columns(pd.read_csv(path))
+
+
+def write_csv(frame: pd.DataFrame, path: str | os.PathLike[str]) -> None:
+    """Write ``frame`` as CSV atomically; floats at 10 significant digits (no 0.6999999999999998),
+    so the text is a pure function of the frame and stable across platforms."""
+    write_text_atomic(path, frame.to_csv(index=False, lineterminator="\n", float_format="%.10g"))
+
+
+def fmt_number(value: float, decimals: int) -> str:
+    """``value`` at ``decimals`` decimals, trailing zeros dropped ('0.880' -> '0.88'); NaN -> 'n/a'."""
+    if value is None or pd.isna(value):
+        return _NA
+    text = f"{value:.{decimals}f}"
+    return text.rstrip("0").rstrip(".") if "." in text else text
+
+
+def fmt_interval(mean: float, low: float, high: float, decimals: int) -> str:
+    """'12.6 [10.2, 15]': a mean and its interval; 'n/a' when there is no mean."""
+    if pd.isna(mean):
+        return _NA
+    return f"{fmt_number(mean, decimals)} [{fmt_number(low, decimals)}, {fmt_number(high, decimals)}]"
+
+
+def fmt_steps(value: float) -> str:
+    """Env steps with thousands separators ('12,500'); NaN -> 'n/a'."""
+    return _NA if pd.isna(value) else f"{value:,.0f}"
+
+
+def _unique_value(values: pd.Series, what: str) -> float:
+    distinct = values.dropna().unique()
+    if len(distinct) > 1:
+        raise ValueError(f"{what} differs between runs: {sorted(distinct)}")
+    return float(distinct[0]) if len(distinct) else float("nan")
+
+
+def params_table(best: pd.DataFrame, runs: pd.DataFrame) -> pd.DataFrame:
+    """Table 1, long: one row per GA run and parameter, ours beside the paper's.
+
+    ``original`` is what the task's 'original' compare runs trained with, ``ga`` the best
+    individual of the GA run (best.json); ``searched`` says whether the GA searched it.
+    """
+    rows = []
+    for rec in best.itertuples(index=False):
+        originals = runs[(runs["task"] == rec.task) & (runs["method"] == ORIGINAL)]
+        searched = rec.searched.split(";")
+        for name in PARAM_LABELS:
+            rows.append({
+                "experiment": rec.experiment, "task": rec.task, "ga_seed": rec.ga_seed, "parameter": name,
+                "searched": name in searched,
+                "original": _unique_value(originals[name], f"{rec.task} original {name}"),
+                "ga": getattr(rec, name), "fitness": rec.fitness,
+                "paper_original": PAPER_TABLE1[name][0], "paper_ga": PAPER_TABLE1[name][1],
+            })
+    return pd.DataFrame(rows, columns=PARAMS_COLUMNS)
+
+
+def params_display(long: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
+    """Table 1 for reading: per experiment, task and searched parameter, the best GA run's value
+    (highest fitness, ties to the lowest GA seed), the median and range over GA runs, the paper's."""
+    rows = []
+    for (experiment, task), frame in long[long["searched"]].groupby(["experiment", "task"], sort=True):
+        best_seed = frame.sort_values(["fitness", "ga_seed"], ascending=[False, True])["ga_seed"].iloc[0]
+        for name in PARAM_LABELS:
+            values = frame[frame["parameter"] == name]
+            if values.empty:
+                continue
+            ga = values["ga"]
+            rows.append({
+                "GA experiment": METHOD_LABELS.get(experiment, experiment), "Task": task,
+                "Parameter": PARAM_LABELS[name][1 if tex else 0],
+                "Original": fmt_number(values["original"].iloc[0], 3),
+                "GA (best run)": fmt_number(values.loc[values["ga_seed"] == best_seed, "ga"].iloc[0], 3),
+                "GA runs: median [min, max]": fmt_interval(ga.median(), ga.min(), ga.max(), 3),
+                "GA runs": str(len(values)),
+                "Paper original": fmt_number(values["paper_original"].iloc[0], 3),
+                "Paper GA": fmt_number(values["paper_ga"].iloc[0], 3),
+            })
+    return pd.DataFrame(rows, columns=PARAMS_DISPLAY_COLUMNS)
+
+
+def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFrame, seed: int,
+                n_resamples: int, confidence: float) -> dict:
+    epochs, steps = (
+        bootstrap_mean_ci(reached(frame[column].to_numpy(dtype=float, na_value=np.nan)),
+                          rng_for(seed, task, level, group, what), n_resamples, confidence)
+        for column, what in (("epochs_to_threshold", "epochs"), ("env_steps_to_threshold", "env_steps"))
+    )
+    followup = FOLLOWUP_EPOCHS.get(task_family(task))
+    followup_value = {ORIGINAL: followup[0], "all": followup[1]}.get(method) if followup else None
+    return {
+        "task": task, "level": level, "group": group, "method": method,
+        "ga_runs": int(frame["ga_seed"].nunique()), "runs": len(frame), "reached": epochs.n,
+        "epochs_mean": epochs.mean, "epochs_low": epochs.low, "epochs_high": epochs.high,
+        "env_steps_mean": steps.mean, "env_steps_low": steps.low, "env_steps_high": steps.high,
+        "max_epochs": int(frame["max_epochs"].max()), "stop_at": _unique_value(frame["stop_at"], "stop_at"),
+        "followup_epochs": followup_value,
+        "followup_note": FOLLOWUP_NOTES.get(task_family(task), "") if followup_value is not None else "",
+    }
+
+
+def epochs_table(runs: pd.DataFrame, seed: int, n_resamples: int = 2000, confidence: float = 0.95) -> pd.DataFrame:
+    """Epochs and env steps to the threshold per task, for each compare variant (level 'variant')
+    and each method pooled over its GA runs (level 'method').
+
+    Means and bootstrap intervals are over the runs that reached the threshold (``reached`` of
+    ``runs``); runs that never did are counted, not averaged. The follow-up's means stand beside
+    the original and the all-parameter GA.
+    """
+    rows = []
+    for (task, variant), frame in runs.groupby(["task", "variant"], sort=True):
+        rows.append(_epochs_row(task, "variant", variant, frame["method"].iloc[0], frame, seed, n_resamples,
+                                confidence))
+    for (task, method), frame in runs.groupby(["task", "method"], sort=True):
+        rows.append(_epochs_row(task, "method", method, method, frame, seed, n_resamples, confidence))
+    return pd.DataFrame(rows, columns=EPOCHS_COLUMNS)
+
+
+def _method_order(method: str) -> int:
+    return list(METHOD_LABELS).index(method) if method in METHOD_LABELS else len(METHOD_LABELS)
+
+
+def epochs_display(table: pd.DataFrame) -> pd.DataFrame:
+    """The epochs table for reading: one row per task and method (GA runs pooled)."""
+    frame = table[table["level"] == "method"].copy()
+    frame["order"] = frame["method"].map(_method_order)
+    rows = []
+    for rec in frame.sort_values(["task", "order"]).itertuples(index=False):
+        rows.append({
+            "Task": rec.task, "Parameters": METHOD_LABELS.get(rec.method, rec.method),
+            "Reached": f"{rec.reached}/{rec.runs}",
+            "Epochs to threshold": fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1),
+            "Env steps to threshold": (_NA if pd.isna(rec.env_steps_mean) else
+                                       f"{fmt_steps(rec.env_steps_mean)} [{fmt_steps(rec.env_steps_low)}, "
+                                       f"{fmt_steps(rec.env_steps_high)}]"),
+            "Follow-up (epochs)": fmt_number(rec.followup_epochs, 1),
+        })
+    return pd.DataFrame(rows, columns=EPOCHS_DISPLAY_COLUMNS)
+
+
+def render_markdown(frame: pd.DataFrame) -> str:
+    """A GitHub-flavoured Markdown table of the string cells of ``frame``."""
+    def line(cells: Sequence[str]) -> str:
+        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+
+    lines = [line(frame.columns), line(["---"] * len(frame.columns))]
+    lines.extend(line(row) for row in frame.itertuples(index=False))
+    return "\n".join(lines) + "\n"
+
+
+_TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
+                "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+
+
+def tex_escape(text: str) -> str:
+    """``text`` with LaTeX's special characters escaped, for use in running text or a cell."""
+    return "".join(_TEX_SPECIAL.get(ch, ch) for ch in str(text))
+
+
+def render_latex(frame: pd.DataFrame, raw_columns: Sequence[str] = ()) -> str:
+    """A booktabs ``tabular`` of ``frame``; cells of ``raw_columns`` are LaTeX already, the rest escaped."""
+    def cell(column: str, value: object) -> str:
+        return str(value) if column in raw_columns else tex_escape(value)
+
+    lines = [r"\begin{tabular}{" + "l" * len(frame.columns) + "}", r"\toprule",
+             " & ".join(tex_escape(c) for c in frame.columns) + r" \\", r"\midrule"]
+    lines.extend(" & ".join(cell(c, v) for c, v in zip(frame.columns, row, strict=True)) + r" \\"
+                 for row in frame.itertuples(index=False))
+    lines += [r"\bottomrule", r"\end{tabular}"]
+    return "\n".join(lines) + "\n"

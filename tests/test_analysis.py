@@ -1,0 +1,286 @@
+"""The analysis on small hand-made logs: every number here is computed by hand."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from gaher.analysis import cli, logs, metrics, numbers, statistics, tables
+from gaher.config import ORIGINAL_PARAMS
+from gaher.ga.synthetic import run_synthetic
+from gaher.io import write_json_atomic, write_text_atomic
+from gaher.published import FOLLOWUP_EPOCHS, PAPER_TABLE1
+
+TASK = "FetchPush-v4"
+STEPS = 500  # env steps per epoch of the hand-made runs
+
+# variant -> seed -> per-epoch test success; epochs to 0.85 written beside each.
+CURVES = {
+    "original": {1: [0.1, 0.5, 0.9, 1.0],     # epoch 3
+                 2: [0.0, 0.2, 0.4, 0.6]},    # never
+    "all-ga0": {1: [0.9, 0.9, 1.0, 1.0],      # epoch 1
+                2: [0.5, 0.86, 0.9, 1.0]},    # epoch 2
+    "polyak_gamma-ga0": {1: [0.85, 0.9, 0.9, 0.9]},  # epoch 1 (>= counts)
+    "polyak_gamma-ga1": {1: [0.1, 0.2, 0.3, 0.85]},  # epoch 4
+}
+
+
+def write_run(directory: Path, seed: int, success: list[float], params: dict[str, float],
+              epochs_to_threshold: int | None, stop_at: float = 0.85) -> None:
+    rows = ["epoch,env_steps,episodes,updates,wall_s,test/success_rate,train/success_rate,test/mean_Q,"
+            "train/critic_loss,train/actor_loss"]
+    rows += [f"{e},{e * STEPS},{e * 10},{e * 40},{e},{s!r},0.0,-1.0,0.1,0.1" for e, s in enumerate(success, 1)]
+    write_text_atomic(directory / "progress.csv", "\n".join(rows) + "\n")
+    write_json_atomic(directory / "run.json", {
+        "status": "ok", "stop_at": stop_at, "epochs_to_threshold": epochs_to_threshold,
+        "env_steps_to_threshold": None if epochs_to_threshold is None else epochs_to_threshold * STEPS,
+        "epochs_run": len(success),
+        "config": {"task": TASK, "seed": seed, "epochs": len(success), "workers": 1, **params},
+    })
+
+
+def first_reach(success: list[float]) -> int | None:
+    return next((e for e, s in enumerate(success, 1) if s >= 0.85), None)
+
+
+@pytest.fixture
+def compare_runs(tmp_path: Path) -> list[Path]:
+    paths = []
+    for variant, seeds in CURVES.items():
+        for seed, success in seeds.items():
+            params = ORIGINAL_PARAMS if variant == "original" else {**ORIGINAL_PARAMS, "polyak": 0.5}
+            run = tmp_path / "runs" / "compare" / TASK / variant / f"seed{seed}"
+            write_run(run, seed, success, params, first_reach(success))
+            paths.append(run / "run.json")
+    return paths
+
+
+@pytest.fixture
+def ga_dir(tmp_path: Path) -> Path:
+    directory = tmp_path / "ga" / "all" / TASK / "ga0"
+    run_synthetic({"population_size": 4, "generations": 2, "seed": 0, "train": {"task": TASK}}, out_dir=directory)
+    return directory
+
+
+# ---------------------------------------------------------------- metrics
+
+
+def test_first_index_at_least_counts_equality_and_the_first_hit():
+    assert metrics.first_index_at_least([0.1, 0.85, 0.9, 0.2], 0.85) == 1
+    assert metrics.first_index_at_least([0.1, 0.84], 0.85) is None
+    assert metrics.first_index_at_least([], 0.85) is None
+
+
+def test_to_threshold_gives_epoch_and_env_steps_of_the_first_hit():
+    assert metrics.to_threshold([1, 2, 3], [500, 1000, 1500], [0.2, 0.9, 1.0], 0.85) == (2, 1000)
+    assert metrics.to_threshold([1, 2], [500, 1000], [0.2, 0.3], 0.85) == (None, None)
+
+
+def test_reached_drops_none_and_nan():
+    assert metrics.reached([3, None, float("nan"), 5.0]) == [3.0, 5.0]
+
+
+# ---------------------------------------------------------------- statistics
+
+
+def test_bootstrap_of_identical_values_has_zero_width():
+    ci = statistics.bootstrap_mean_ci([2.0, 2.0, 2.0], np.random.default_rng(0))
+    assert (ci.mean, ci.low, ci.high, ci.n) == (2.0, 2.0, 2.0, 3)
+
+
+def test_bootstrap_two_values_fixed_seed_literal():
+    # default_rng(0).integers(0, 2, size=(4, 2)) = [[1, 1], [1, 0], [0, 0], [0, 0]], so the resample
+    # means of [0, 1] are 1, 0.5, 0, 0; sorted [0, 0, 0.5, 1]. Linear quantiles: 0.25 -> position
+    # 0.75 -> 0; 0.75 -> position 2.25 -> 0.5 + 0.25 * 0.5 = 0.625.
+    ci = statistics.bootstrap_mean_ci([0.0, 1.0], np.random.default_rng(0), n_resamples=4, confidence=0.5)
+    assert (ci.mean, ci.low, ci.high, ci.n) == (0.5, 0.0, 0.625, 2)
+
+
+def test_bootstrap_of_nothing_is_nan_and_seeded_streams_repeat():
+    assert math.isnan(statistics.bootstrap_mean_ci([], np.random.default_rng(0)).mean)
+    def ci(*keys: str) -> statistics.Interval:
+        return statistics.bootstrap_mean_ci([1.0, 2.0, 7.0], statistics.rng_for(3, *keys), n_resamples=10)
+
+    a, b, c = ci("FetchPush-v4", "original"), ci("FetchPush-v4", "original"), ci("FetchPush-v4", "all")
+    assert a == b and a != c
+
+
+def test_curve_intervals_average_the_runs_present_at_each_epoch():
+    curves = pd.DataFrame({"g": ["a", "a", "a"], "epoch": [1, 1, 2], "env_steps": [500, 500, 1000],
+                           "success": [0.2, 0.4, 0.6]})
+    out = statistics.curve_intervals(curves, ["g"], seed=0, n_resamples=50)
+    assert out[["epoch", "n", "env_steps"]].values.tolist() == [[1, 2, 500.0], [2, 1, 1000.0]]
+    assert out["mean"].tolist() == pytest.approx([0.3, 0.6])
+    assert (out.loc[1, "low"], out.loc[1, "high"]) == (0.6, 0.6)
+
+
+# ---------------------------------------------------------------- logs
+
+
+def test_load_runs_reads_layout_and_recomputes_the_threshold(compare_runs):
+    runs, curves = logs.load_runs(compare_runs, logs.COMPARE)
+    assert len(runs) == 6 and len(curves) == 24
+    row = runs.set_index(["variant", "seed"]).loc[("original", 1)]
+    assert (row["method"], row["epochs_to_threshold"], row["env_steps_to_threshold"]) == ("original", 3, 1500)
+    assert pd.isna(runs.set_index(["variant", "seed"]).loc[("original", 2), "epochs_to_threshold"])
+    ga = runs[runs["variant"] == "polyak_gamma-ga1"].iloc[0]
+    assert (ga["method"], ga["ga_seed"], ga["epochs_to_threshold"]) == ("polyak_gamma", 1, 4)
+
+
+def test_load_runs_refuses_a_run_json_that_disagrees_with_its_progress(compare_runs):
+    record = json.loads(compare_runs[0].read_text())
+    record["epochs_to_threshold"] = 2
+    compare_runs[0].write_text(json.dumps(record))
+    with pytest.raises(logs.LogError, match=r"run\.json says 2"):
+        logs.load_runs(compare_runs, logs.COMPARE)
+
+
+def test_load_runs_refuses_an_error_run(compare_runs):
+    record = json.loads(compare_runs[0].read_text())
+    record["status"] = "error"
+    compare_runs[0].write_text(json.dumps(record))
+    with pytest.raises(logs.LogError, match="status 'error'"):
+        logs.load_runs(compare_runs, logs.COMPARE)
+
+
+def test_parse_variant():
+    assert logs.parse_variant("original") == ("original", None)
+    assert logs.parse_variant("polyak_gamma-ga12") == ("polyak_gamma", 12)
+    with pytest.raises(logs.LogError):
+        logs.parse_variant("tuned")
+
+
+def test_load_ga_reads_the_population_files(ga_dir):
+    progress, best = logs.load_ga(sorted(ga_dir.glob("gen*.assessed.json")), [ga_dir / "best.json"])
+    record = json.loads((ga_dir / "best.json").read_text())
+    assert progress["generation"].tolist() == [0, 1]
+    assert progress["best_so_far"].is_monotonic_increasing
+    assert progress["best_so_far"].iloc[-1] == record["fitness"]
+    row = best.iloc[0]
+    assert (row["experiment"], row["task"], row["ga_seed"], row["generations"]) == ("all", TASK, 0, 2)
+    assert {name: row[name] for name in ORIGINAL_PARAMS} == record["params"]
+
+
+# ---------------------------------------------------------------- tables
+
+
+def test_epochs_table_means_over_the_runs_that_reached(compare_runs):
+    runs, _ = logs.load_runs(compare_runs, logs.COMPARE)
+    table = tables.epochs_table(runs, seed=0, n_resamples=2000)
+    pooled = table[table["level"] == "method"].set_index("method")
+    # original: 1 of 2 reached, at epoch 3 -> mean 3, zero-width interval.
+    assert pooled.loc["original", ["runs", "reached"]].tolist() == [2, 1]
+    assert pooled.loc["original", ["epochs_mean", "epochs_low", "epochs_high"]].tolist() == [3.0, 3.0, 3.0]
+    assert pooled.loc["original", "env_steps_mean"] == 1500.0
+    # all: epochs 1 and 2. Resample means of two values are 1, 1.5 or 2 (probabilities 1/4, 1/2,
+    # 1/4), so among 2000 resamples the 2.5% and 97.5% quantiles are 1 and 2.
+    assert pooled.loc["all", ["epochs_mean", "epochs_low", "epochs_high"]].tolist() == [1.5, 1.0, 2.0]
+    # polyak_gamma: its two GA runs pooled, epochs 1 and 4.
+    assert pooled.loc["polyak_gamma", ["ga_runs", "runs", "reached", "epochs_mean"]].tolist() == [2, 2, 2, 2.5]
+    assert pooled.loc["original", "followup_epochs"] == FOLLOWUP_EPOCHS["FetchPush"][0]
+    assert pooled.loc["all", "followup_epochs"] == FOLLOWUP_EPOCHS["FetchPush"][1]
+    assert pd.isna(pooled.loc["polyak_gamma", "followup_epochs"])
+    variants = table[table["level"] == "variant"].set_index("group")
+    assert variants.loc["polyak_gamma-ga1", ["runs", "reached", "epochs_mean"]].tolist() == [1, 1, 4.0]
+    shown = tables.epochs_display(table).set_index("Parameters")
+    assert shown.loc["original (baselines)", "Reached"] == "1/2"
+    assert shown.loc["original (baselines)", "Epochs to threshold"] == "3 [3, 3]"
+    assert shown.loc["GA over all six", "Env steps to threshold"] == "750 [500, 1,000]"
+    assert shown.loc["GA over all six", "Follow-up (epochs)"] == "12.6"
+
+
+def test_params_table_puts_ours_beside_the_papers(compare_runs, ga_dir):
+    runs, _ = logs.load_runs(compare_runs, logs.COMPARE)
+    _, best = logs.load_ga(sorted(ga_dir.glob("gen*.assessed.json")), [ga_dir / "best.json"])
+    long = tables.params_table(best, runs)
+    record = json.loads((ga_dir / "best.json").read_text())
+    by_param = long.set_index("parameter")
+    for name, (paper_original, paper_ga) in PAPER_TABLE1.items():
+        assert by_param.loc[name, "original"] == ORIGINAL_PARAMS[name]
+        assert by_param.loc[name, "ga"] == record["params"][name]
+        assert (by_param.loc[name, "paper_original"], by_param.loc[name, "paper_ga"]) == (paper_original, paper_ga)
+    shown = tables.params_display(long).set_index("Parameter")
+    assert shown.loc["polyak (tau)", "Paper GA"] == "0.184"
+    assert shown.loc["gamma", "Original"] == "0.98"
+    assert r"$\tau$" in tables.render_latex(tables.params_display(long, tex=True), raw_columns=("Parameter",))
+
+
+def test_number_formats_and_renderers():
+    assert tables.fmt_number(0.880, 3) == "0.88" and tables.fmt_number(12.0, 1) == "12"
+    assert tables.fmt_number(float("nan"), 1) == "n/a"
+    assert tables.fmt_interval(12.6, 10.25, 15.0, 1) == "12.6 [10.2, 15]"
+    frame = pd.DataFrame({"a_b": ["x|y"], "c": ["50%"]})
+    assert tables.render_markdown(frame) == "| a_b | c |\n| --- | --- |\n| x\\|y | 50% |\n"
+    assert "a\\_b & c" in tables.render_latex(frame) and "50\\%" in tables.render_latex(frame)
+
+
+def test_numbers_macros():
+    assert numbers.macro_name("epochs", "polyak_gamma", "FetchPickAndPlace-v4") == "EpochsPolyakGammaFetchPickAndPlace"
+    assert numbers.count_text([3, 3]) == "3" and numbers.count_text([2, 3]) == "2 to 3"
+    assert numbers.numbers_tex({"B": "2", "A": "1"}).splitlines()[1:] == [r"\newcommand{\A}{1}", r"\newcommand{\B}{2}"]
+    with pytest.raises(ValueError, match="letters only"):
+        numbers.numbers_tex({"Epochs2": "1"})
+
+
+# ---------------------------------------------------------------- the CLI, end to end
+
+
+def test_cli_from_raw_logs_to_figures_tables_and_numbers(tmp_path, compare_runs, ga_dir):
+    t = tmp_path / "tables"
+    tau = tmp_path / "runs" / "tau_sweep" / TASK / "polyak0.50" / "seed0"
+    write_run(tau, 0, [0.5, 0.9], {**ORIGINAL_PARAMS, "polyak": 0.5}, 2)
+    steps = [
+        ["aggregate-runs", "--family", "compare", "--runs", *map(str, compare_runs),
+         "--runs-out", f"{t}/runs_compare.csv", "--curves-out", f"{t}/curves_compare.csv"],
+        ["aggregate-runs", "--family", "tau_sweep", "--runs", str(tau),
+         "--runs-out", f"{t}/runs_tau.csv", "--curves-out", f"{t}/curves_tau.csv"],
+        ["aggregate-ga", "--assessed", *map(str, sorted(ga_dir.glob("gen*.assessed.json"))),
+         "--best", str(ga_dir / "best.json"), "--progress-out", f"{t}/ga_progress.csv",
+         "--best-out", f"{t}/ga_best.csv"],
+        ["summarise-curves", "--curves", f"{t}/curves_compare.csv", "--family", "compare", "--resamples", "100",
+         "--out", f"{t}/summary_compare.csv"],
+        ["summarise-curves", "--curves", f"{t}/curves_tau.csv", "--family", "tau_sweep", "--resamples", "100",
+         "--out", f"{t}/summary_tau.csv"],
+        ["table-epochs", "--runs", f"{t}/runs_compare.csv", "--resamples", "100",
+         "--out", f"{t}/e.csv", "--out", f"{t}/e.md", "--out", f"{t}/e.tex"],
+        ["table-params", "--best", f"{t}/ga_best.csv", "--runs", f"{t}/runs_compare.csv",
+         "--out", f"{t}/p.csv", "--out", f"{t}/p.md", "--out", f"{t}/p.tex"],
+        ["numbers", "--tau-runs", f"{t}/runs_tau.csv", "--compare-runs", f"{t}/runs_compare.csv",
+         "--ga-best", f"{t}/ga_best.csv", "--ga-progress", f"{t}/ga_progress.csv", "--epochs", f"{t}/e.csv",
+         "--scale-note", "tiny 100% test_scale", "--resamples", "100", "--confidence", "0.95",
+         "--out", f"{t}/numbers.tex"],
+        ["plot-tau-sweep", "--summary", f"{t}/summary_tau.csv", "--scale-note", "tiny", "--out", f"{t}/tau.png",
+         "--env-steps-out", f"{t}/tau_steps.pdf"],
+        ["plot-polyak-gamma", "--summary", f"{t}/summary_compare.csv", "--scale-note", "tiny", "--out", f"{t}/pg.png"],
+        ["plot-all-params", "--summary", f"{t}/summary_compare.csv", "--scale-note", "tiny", "--out", f"{t}/all.pdf"],
+        ["plot-ga-progress", "--progress", f"{t}/ga_progress.csv", "--scale-note", "tiny", "--out", f"{t}/ga.png"],
+    ]
+    for argv in steps:
+        assert cli.main(argv) == 0, argv
+    summary = tables.read_table(t / "summary_compare.csv")
+    first = summary[(summary["group"] == "original") & (summary["epoch"] == 1)].iloc[0]
+    assert (first["n"], first["mean"]) == (2, pytest.approx(0.05))
+    pooled = summary[(summary["level"] == "method") & (summary["group"] == "polyak_gamma")]
+    assert pooled["n"].tolist() == [2, 2, 2, 2]
+    tex = (t / "numbers.tex").read_text()
+    assert r"\newcommand{\ReachedOriginalFetchPush}{1/2}" in tex
+    assert r"\newcommand{\EpochsOriginalFetchPush}{3 [3, 3]}" in tex
+    assert r"\newcommand{\ScaleNote}{tiny 100\% test\_scale}" in tex
+    assert r"\newcommand{\EpochsOriginalFetchReach}{n/a}" in tex
+    for name in ("tau.png", "pg.png", "ga.png"):
+        assert (t / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for name in ("tau_steps.pdf", "all.pdf"):
+        assert (t / name).read_bytes()[:5] == b"%PDF-"
+    assert not list(t.glob(".*.tmp")), "a temporary file was left behind"
+
+
+def test_cli_reports_bad_input_with_exit_code_2(tmp_path, capsys):
+    code = cli.main(["aggregate-runs", "--family", "compare", "--runs", str(tmp_path / "missing"),
+                     "--runs-out", str(tmp_path / "r.csv"), "--curves-out", str(tmp_path / "c.csv")])
+    assert code == 2
+    assert "cannot read" in capsys.readouterr().err

@@ -1,0 +1,58 @@
+"""`snakemake --configfile config/reference.yaml` on a fake tree of raw logs: every figure and
+table comes out, and no training job is in the DAG."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+
+from data.analysis.fake_logs import REPO, SNAKEMAKE, workflow_paths, write_fake_tree
+
+ANALYSIS_RULES = {"aggregate_runs", "aggregate_ga", "summarise_curves", "table_params", "table_epochs",
+                  "plot_curves", "plot_ga_progress", "paper_numbers", "paper_pdf", "all"}
+FIGURES = [f"figures/{name}.{ext}" for name in ("tau_sweep_epochs", "tau_sweep_env_steps", "polyak_gamma_epochs",
+                                                "polyak_gamma_env_steps", "all_params_epochs",
+                                                "all_params_env_steps", "ga_progress") for ext in ("pdf", "png")]
+TABLES = [f"tables/{name}.{ext}" for name in ("table_params", "table_epochs") for ext in ("csv", "md", "tex")]
+LATEX = shutil.which("latexmk") is not None and shutil.which("pdflatex") is not None
+
+
+def snakemake(*args: str) -> str:
+    proc = subprocess.run([SNAKEMAKE, "-s", str(REPO / "workflow/Snakefile"), "-d", str(REPO), "--cores", "2", *args],
+                          capture_output=True, text=True, timeout=240)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return proc.stdout + proc.stderr
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """The 'Job stats' table Snakemake prints: rule -> number of jobs."""
+    table = output.split("Job stats:", 1)[1].split("total", 1)[0]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.MULTILINE)}
+
+
+def test_reference_config_regenerates_everything_from_raw_logs(tmp_path):
+    results = tmp_path / "results"
+    override = tmp_path / "fake.yaml"
+    override.write_text(f"results_dir: {results}\nanalysis: {{bootstrap_resamples: 200}}\n")
+    reference = REPO / "config/reference.yaml"
+    write_fake_tree(workflow_paths([REPO / "config/config.yaml", reference, override], tmp_path))
+
+    planned = job_counts(snakemake("-n", "--configfile", str(reference), str(override)))
+    assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
+    assert ("paper_pdf" in planned) == LATEX
+
+    snakemake("--configfile", str(reference), str(override))
+    for rel in [*FIGURES, *TABLES, "paper/numbers.tex"]:
+        assert (results / rel).stat().st_size > 0, rel
+    for rel in FIGURES:
+        magic = b"%PDF-" if rel.endswith(".pdf") else b"\x89PNG"
+        assert (results / rel).read_bytes().startswith(magic), rel
+    if LATEX:
+        assert (results / "paper/report.pdf").read_bytes().startswith(b"%PDF-")
+    epochs = (results / "tables/table_epochs.md").read_text()
+    assert "original (baselines)" in epochs and "GA over all six" in epochs
+
+    report = tmp_path / "report.html"
+    snakemake("--configfile", str(reference), str(override), "--report", str(report))
+    assert report.stat().st_size > 0

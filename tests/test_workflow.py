@@ -1,0 +1,344 @@
+"""The Snakemake workflow through the `snakemake` command, as a user runs it.
+
+Each test copies the workflow (workflow/, config/, paper/, the tiny config) into a temporary
+directory, so that its .snakemake/ and results stay out of the repository, and runs
+`snakemake` there: the copy is what a fresh clone sees (the gaher package is installed).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+TINY = REPO / "tests" / "data" / "tiny_config.yaml"
+BIN = Path(sys.executable).parent
+SNAKEMAKE = str(BIN / "snakemake") if (BIN / "snakemake").exists() else (shutil.which("snakemake") or "snakemake")
+TRAINING_RULES = {"ga_evaluate", "tau_sweep_train", "compare_train_original", "compare_train_ga"}
+
+
+def _copy_workflow(dst: Path) -> Path:
+    ignore = shutil.ignore_patterns("__pycache__", ".snakemake", "results")
+    for name in ("workflow", "config", "paper"):
+        if (REPO / name).exists():
+            shutil.copytree(REPO / name, dst / name, ignore=ignore)
+    (dst / "tests" / "data").mkdir(parents=True)
+    shutil.copy(TINY, dst / "tests" / "data" / TINY.name)
+    return dst
+
+
+def _env() -> dict[str, str]:
+    # The jobs' shell commands call `gaher`: the interpreter's own bin directory comes first.
+    return {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+
+
+def _snakemake(cwd: Path, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:
+    return subprocess.run([SNAKEMAKE, *args], cwd=cwd, env=_env(), capture_output=True, text=True,
+                          timeout=timeout, stdin=subprocess.DEVNULL)
+
+
+def _job_stats(output: str) -> dict[str, int]:
+    table = output.split("Job stats:", 1)[1].split("total", 1)[0]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, flags=re.M)}
+
+
+def _tiny() -> dict:
+    return yaml.safe_load(TINY.read_text())
+
+
+def _leaves(mapping: dict, prefix: tuple = ()) -> list[tuple]:
+    paths = []
+    for key, value in mapping.items():
+        if isinstance(value, dict) and value:
+            paths.extend(_leaves(value, (*prefix, key)))
+        else:
+            paths.append((*prefix, key))
+    return paths
+
+
+def _has(mapping: dict, path: tuple) -> bool:
+    for key in path:
+        if not isinstance(mapping, dict) or key not in mapping:
+            return False
+        mapping = mapping[key]
+    return True
+
+
+# ---------------------------------------------------------------- fast checks (parsing only)
+
+
+@pytest.mark.parametrize("other", ["config/paper.yaml", "tests/data/tiny_config.yaml"])
+def test_other_configs_restate_every_key_of_the_default(other):
+    # --configfile merges into config/config.yaml key by key: a key the other file leaves out
+    # would silently keep its local value (e.g. the local GA bounds at paper scale).
+    default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    config = yaml.safe_load((REPO / other).read_text())
+    missing = [".".join(map(str, p)) for p in _leaves(default) if not _has(config, p)]
+    assert not missing, f"{other} leaves out {missing}"
+
+
+def test_dry_run_lists_every_job_of_the_default_config(tmp_path):
+    wf = _copy_workflow(tmp_path)
+    result = _snakemake(wf, "-n", "--cores", "2")
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = result.stdout + result.stderr
+    assert "workflow specific profile workflow/profiles/default" in out
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    ga, runs = cfg["ga"], {}
+    for block in ("ga_polyak_gamma", "ga_all"):
+        runs[block] = sum(len(r["ga_seeds"]) for r in cfg[block]["runs"])
+    n_ga = sum(runs.values())
+    stats = _job_stats(out)
+    assert stats["ga_config"] == stats["ga_init"] == stats["ga_best"] == n_ga
+    assert stats["ga_evaluate"] == n_ga * ga["population_size"] * ga["generations"]
+    assert stats["ga_assess"] == n_ga * ga["generations"]
+    assert stats["ga_breed"] == n_ga * (ga["generations"] - 1)
+    sweep = cfg["tau_sweep"]
+    assert stats["tau_sweep_train"] == len(sweep["tasks"]) * len(sweep["polyaks"]) * len(sweep["seeds"])
+    assert stats["compare_train_original"] == len(cfg["compare"]["seeds"])
+    assert stats["compare_train_ga"] == n_ga * len(cfg["compare"]["seeds"])
+
+
+def test_the_paper_config_is_valid(tmp_path):
+    # Parsing alone runs every check (schema, tasks, seeds, each GA run's config); the full
+    # DAG of 16,603 jobs takes a minute, see the slow test below.
+    wf = _copy_workflow(tmp_path)
+    result = _snakemake(wf, "--list-rules", "--configfile", "config/paper.yaml")
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "ga_evaluate" in result.stdout
+
+
+@pytest.mark.slow
+def test_dry_run_of_the_paper_config(tmp_path):
+    wf = _copy_workflow(tmp_path)
+    result = _snakemake(wf, "-n", "--cores", "2", "--configfile", "config/paper.yaml", "--quiet", "rules")
+    assert result.returncode == 0, result.stderr[-3000:]
+    stats = _job_stats(result.stdout + result.stderr)
+    # 10 + 2 polyak-gamma runs and 5 all-parameter runs, each 30 x 30 trainings.
+    assert stats["ga_evaluate"] == 17 * 30 * 30
+    assert stats["tau_sweep_train"] == 5 * 3
+    assert stats["compare_train_original"] == 5 * 10
+    assert stats["compare_train_ga"] == 17 * 10
+
+
+@pytest.mark.parametrize(
+    ("change", "named"),
+    [
+        ({"ga": {"population_size": 0}}, "population_size"),
+        ({"tau_sweep": {"tasks": ["FetchFly-v9"]}}, "tau_sweep.tasks[0]"),
+        ({"ga_all": {"runs": [{"task": "NoSuchTask-v0", "ga_seeds": [0]}]}}, "ga_all.runs[0].task"),
+        ({"compare": {"seeds": [0, 1]}}, "compare.seeds"),
+        ({"tau_sweep": {"polyaks": [0.125]}}, "tau_sweep.polyaks"),
+        ({"train": {"epochs": "many"}}, "epochs"),
+    ],
+)
+def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, change, named):
+    wf = _copy_workflow(tmp_path)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(change))
+    # `--configfile` takes several files, merged in order: the bad change comes last.
+    result = _snakemake(wf, "--cores", "2", "--configfile", "tests/data/tiny_config.yaml", str(bad))
+    assert result.returncode != 0
+    assert named in result.stdout + result.stderr, result.stderr[-3000:]
+    assert not (wf / "results").exists(), "a job ran although the config is invalid"
+    if named == "compare.seeds":
+        assert "ga.train_seed" in result.stderr
+
+
+# ---------------------------------------------------------------- end to end (trains, minutes)
+
+
+def _check_ga_run(results: Path, experiment: str, task: str, ga_seed: int, generations: int, population: int):
+    ga_dir = results / "ga" / experiment / task / f"ga{ga_seed}"
+    assert json.loads((ga_dir / "config.json").read_text())["seed"] == ga_seed
+    trained = 0
+    for g in range(generations):
+        pop = json.loads((ga_dir / f"gen{g:03d}.json").read_text())
+        assessed = json.loads((ga_dir / f"gen{g:03d}.assessed.json").read_text())
+        assert pop["generation"] == assessed["generation"] == g
+        assert len(pop["individuals"]) == population
+        for ind in pop["individuals"]:
+            run = ga_dir / "runs" / f"gen{g:03d}" / f"ind{ind['index']:03d}"
+            record = json.loads((run / "run.json").read_text())
+            if ind["evaluation"] == "train":
+                trained += 1
+                assert record["status"] in ("ok", "diverged"), record
+                assert (run / "progress.csv").read_text().startswith("epoch,")
+            else:
+                assert record["status"] == "cached"
+                assert not (run / "progress.csv").exists()
+        for log in (results / "logs" / "ga" / experiment / task / f"ga{ga_seed}").glob(f"runs/gen{g:03d}/*.log"):
+            assert log.is_file()
+    assert trained >= population, "generation 0 trains every individual"
+    best = json.loads((ga_dir / "best.json").read_text())
+    assert set(best["params"]) == {"polyak", "gamma", "q_lr", "pi_lr", "random_eps", "noise_eps"}
+
+
+def test_tiny_config_end_to_end(tmp_path):
+    wf = _copy_workflow(tmp_path)
+    start = time.monotonic()
+    result = _snakemake(wf, "--cores", "2", "--configfile", "tests/data/tiny_config.yaml")
+    elapsed = time.monotonic() - start
+    assert result.returncode == 0, (result.stdout + result.stderr)[-5000:]
+    cfg = _tiny()
+    results = wf / cfg["results_dir"]
+    ga = cfg["ga"]
+    for experiment, block in (("polyak_gamma", "ga_polyak_gamma"), ("all", "ga_all")):
+        for run in cfg[block]["runs"]:
+            for ga_seed in run["ga_seeds"]:
+                _check_ga_run(results, experiment, run["task"], ga_seed, ga["generations"], ga["population_size"])
+    sweep = cfg["tau_sweep"]
+    for task in sweep["tasks"]:
+        for polyak in sweep["polyaks"]:
+            for seed in sweep["seeds"]:
+                run = results / "runs" / "tau_sweep" / task / f"polyak{polyak:.2f}" / f"seed{seed}"
+                record = json.loads((run / "run.json").read_text())
+                assert record["config"]["polyak"] == pytest.approx(polyak)
+                assert record["epochs_run"] == cfg["train"]["epochs"], "the sweep trains every epoch"
+                assert (results / "benchmarks" / run.relative_to(results)).with_suffix(".tsv").exists()
+    variants = ["original", "polyak_gamma-ga0", "all-ga0"]
+    for variant in variants:
+        for seed in cfg["compare"]["seeds"]:
+            run = results / "runs" / "compare" / "FetchReach-v4" / variant / f"seed{seed}"
+            record = json.loads((run / "run.json").read_text())
+            assert record["config"]["seed"] == seed
+            assert record["epochs_run"] == cfg["train"]["epochs"]
+            assert (run / "progress.csv").exists()
+    best = json.loads((results / "ga" / "all" / "FetchReach-v4" / "ga0" / "best.json").read_text())
+    compare_dir = results / "runs" / "compare" / "FetchReach-v4"
+    trained = json.loads((compare_dir / "all-ga0" / "seed1" / "run.json").read_text())
+    for name, value in best["params"].items():
+        assert trained["config"][name] == pytest.approx(value), name
+    # A second run has nothing to do.
+    again = _snakemake(wf, "-n", "--cores", "2", "--configfile", "tests/data/tiny_config.yaml")
+    assert again.returncode == 0
+    assert "Nothing to be done" in again.stdout + again.stderr, (again.stdout + again.stderr)[-3000:]
+    # raw_logs_only: the raw logs are plain inputs; forcing every job re-runs only the analysis.
+    raw = _snakemake(wf, "-n", "--forceall", "--cores", "2", "--configfile", "tests/data/tiny_config.yaml",
+                     "--config", "raw_logs_only=True")
+    assert raw.returncode == 0, (raw.stdout + raw.stderr)[-3000:]
+    rules = set(_job_stats(raw.stdout + raw.stderr))
+    assert rules and not rules & (TRAINING_RULES | {"ga_config", "ga_init", "ga_assess", "ga_breed", "ga_best"})
+    print(f"tiny workflow: {elapsed:.0f} s")
+
+
+# ---------------------------------------------------------------- interruption
+
+
+def _finished_outputs(output: str) -> list[str]:
+    """Output files of the jobs Snakemake reported finished (its own bookkeeping is then done)."""
+    outputs: dict[str, list[str]] = {}
+    rule = None
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
+        head = re.match(r"(?:local)?rule (\w+):", block)
+        if not head:
+            continue
+        rule = head[1]
+        job = re.search(r"^\s+jobid: (\d+)", block, flags=re.M)
+        out = re.search(r"^\s+output: (.+)$", block, flags=re.M)
+        if job and out and rule in TRAINING_RULES:
+            outputs[job[1]] = [p.strip() for p in out[1].split(",")]
+    done = re.findall(r"Finished jobid: (\d+)", output)
+    return [path for jobid in done for path in outputs.get(jobid, []) if path.endswith("run.json")]
+
+
+def _snapshot(wf: Path, paths: list[str]) -> dict[str, tuple[int, str]]:
+    return {p: ((wf / p).stat().st_mtime_ns, (wf / p).read_text()) for p in paths}
+
+
+def _training_processes(wf: Path) -> list[tuple[int, str]]:
+    """(pid, command line) of `gaher ga evaluate` processes that train (not cache hits) in wf."""
+    found = []
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit():
+            continue
+        try:
+            argv = (proc / "cmdline").read_bytes().split(b"\0")
+            cwd = os.readlink(proc / "cwd")
+        except OSError:
+            continue
+        args = [a.decode() for a in argv if a]
+        if cwd != str(wf) or "evaluate" not in args or not any(a.endswith("gaher") for a in args[:2]):
+            continue
+        population = json.loads((wf / args[args.index("--population") + 1]).read_text())
+        if population["individuals"][int(args[args.index("--index") + 1])]["evaluation"] == "train":
+            found.append((int(proc.name), " ".join(args)))
+    return found
+
+
+def _wait(predicate, timeout: float, what: str, proc: subprocess.Popen | None = None):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        if proc is not None and proc.poll() is not None:
+            raise AssertionError(f"snakemake ended (rc {proc.returncode}) before {what}")
+        time.sleep(0.2)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
+    wf = _copy_workflow(tmp_path)
+    cfg = _tiny()
+    results = cfg["results_dir"]
+    # One GA run is enough to interrupt in the middle of a generation.
+    target = f"{results}/ga/polyak_gamma/FetchReach-v4/ga0/best.json"
+    # The target goes first: --configfile takes every argument after it.
+    args = [SNAKEMAKE, target, "--cores", "2", "--configfile", "tests/data/tiny_config.yaml"]
+    log1 = tmp_path / "first.log"
+
+    # 1. SIGINT (Ctrl-C) once a training has finished.
+    with log1.open("w") as out:
+        proc = subprocess.Popen(args, cwd=wf, env=_env(), stdout=out, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL)
+        try:
+            _wait(lambda: _finished_outputs(log1.read_text()), 300, "a finished training", proc)
+            proc.send_signal(signal.SIGINT)
+            proc.wait(timeout=120)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+    first = log1.read_text()
+    assert proc.returncode != 0, first[-3000:]
+    finished = _finished_outputs(first)
+    before = _snapshot(wf, finished)
+    for path in (wf / results).rglob("run.json"):
+        json.loads(path.read_text())  # written atomically: never half a file
+
+    # 2. Resume, and kill -9 a training job: Snakemake reports it with its log.
+    log2 = tmp_path / "second.log"
+    with log2.open("w") as out:
+        proc = subprocess.Popen(args, cwd=wf, env=_env(), stdout=out, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL)
+        try:
+            pid, cmdline = _wait(lambda: _training_processes(wf)[:1], 300, "a training job", proc)[0]
+            os.kill(pid, signal.SIGKILL)
+            proc.wait(timeout=300)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+    second = log2.read_text()
+    assert proc.returncode != 0, second[-3000:]
+    run_dir = cmdline.split("--out ", 1)[1].split()[0]
+    killed_log = run_dir.replace(f"{results}/", f"{results}/logs/", 1) + ".log"
+    assert "Error in rule ga_evaluate" in second
+    assert killed_log in second, second[-3000:]
+
+    # 3. Resume to the end: the jobs finished before the interruption were not re-run.
+    result = subprocess.run(args, cwd=wf, env=_env(), capture_output=True, text=True, timeout=900,
+                            stdin=subprocess.DEVNULL)
+    assert result.returncode == 0, (result.stdout + result.stderr)[-5000:]
+    assert _snapshot(wf, finished) == before
+    assert json.loads((wf / run_dir / "run.json").read_text())["status"] in ("ok", "diverged")
+    assert (wf / target).exists()

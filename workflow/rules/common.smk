@@ -1,0 +1,322 @@
+# Shared by all the .smk files: config checks beyond the schema, output paths, input functions.
+#
+# Helpers for the analysis rules (aggregate.smk, plots.smk, paper.smk); every path is under
+# config["results_dir"] (R) and every list is [] for a disabled experiment:
+#   tau_sweep_runs()                            -> [run.json], every task x polyak x seed of the sweep
+#   tau_sweep_tasks(), tau_sweep_polyaks()      -> the sweep's tasks; its polyak values as path strings ("0.95")
+#   ga_runs(experiment)                         -> [(task, ga_seed)], experiment "polyak_gamma" or "all"
+#   ga_config_file(experiment, task, ga_seed)   -> config.json of that GA run
+#   ga_population_files(experiment, task, ga_seed) -> [genNNN.json], generation order
+#   ga_assessed_files(experiment, task, ga_seed)   -> [genNNN.assessed.json], generation order
+#   ga_best_file(experiment, task, ga_seed)     -> best.json
+#   compare_tasks()                             -> tasks of the comparison
+#   compare_variants(task)                      -> ["original", "polyak_gamma-ga0", ..., "all-ga0", ...]
+#   compare_runs(task)                          -> [run.json], every variant x evaluation seed
+#   compare_run(task, variant, seed)            -> one run.json
+# ALL_TARGETS: the default target's files; ga.smk, train.smk and the analysis rules extend it.
+
+import os
+
+from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS
+from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
+from gaher.tasks import TASKS
+
+
+class WorkflowConfigError(ValueError):
+    """The config passed the schema but is still unusable; the message names the field."""
+
+
+R = config["results_dir"].rstrip("/")
+ALL_TARGETS = []
+
+# experiment wildcard -> its config block, and what its GA searches.
+GA_EXPERIMENTS = {"polyak_gamma": "ga_polyak_gamma", "all": "ga_all"}
+GA_SEARCHED = {"polyak_gamma": ["polyak", "gamma"], "all": list(SEARCHED_PARAMS)}
+
+# Output path patterns, relative to R; logs and benchmarks mirror them under R/logs, R/benchmarks.
+GA_REL = "ga/{experiment}/{task}/ga{ga_seed}"
+TAU_SWEEP_REL = "runs/tau_sweep/{task}/polyak{polyak}/seed{seed}"
+COMPARE_ORIGINAL_REL = "runs/compare/{task}/original/seed{seed}"
+COMPARE_GA_REL = "runs/compare/{task}/{experiment}-ga{ga_seed}/seed{seed}"
+
+
+def res(*parts):
+    """R/part/part...: an output path (a pattern when the parts hold wildcards)."""
+    return os.path.join(R, *parts)
+
+
+def log_of(*parts):
+    """The log mirroring an output: R/logs/part/part....log."""
+    return f"{os.path.join(R, 'logs', *parts)}.log"
+
+
+def bench_of(*parts):
+    """The benchmark mirroring an output: R/benchmarks/part/part....tsv."""
+    return f"{os.path.join(R, 'benchmarks', *parts)}.tsv"
+
+
+WILDCARD_CONSTRAINTS = {
+    "experiment": "|".join(GA_EXPERIMENTS),
+    "task": r"[A-Za-z][A-Za-z0-9]*-v\d+",
+    "ga_seed": r"\d+",
+    "seed": r"\d+",
+    "gen": r"\d{3}",
+    "ind": r"\d{3}",
+    "polyak": r"\d\.\d{2}",
+}
+
+
+# ---------------------------------------------------------------- config checks (before any job)
+
+
+def _check_task(field, task):
+    if task not in TASKS:
+        raise WorkflowConfigError(f"config {field} = {task!r}: unknown task; choose one of: {', '.join(TASKS)}")
+
+
+def _train_settings(*blocks):
+    """Top-level `train`, overridden by each block in turn; null n_cycles means the task's default."""
+    merged = dict(config["train"])
+    for block in blocks:
+        merged.update(block)
+    return {k: v for k, v in merged.items() if v is not None}
+
+
+def _ga_block(experiment):
+    return config[GA_EXPERIMENTS[experiment]]
+
+
+def _ga_run_config(experiment, task, ga_seed):
+    """The GA config that `gaher ga init` reads for one GA run: shared `ga`, then the experiment's `ga`."""
+    shared, override = config["ga"], _ga_block(experiment)["ga"]
+    cfg = {k: v for k, v in shared.items() if k != "train"}
+    cfg.update({k: v for k, v in override.items() if k != "train"})
+    cfg["searched"] = GA_SEARCHED[experiment]
+    cfg["seed"] = int(ga_seed)
+    cfg["train"] = {**_train_settings(shared["train"], override.get("train", {})), "task": task}
+    return cfg
+
+
+def _train_seed_field(experiment):
+    block = GA_EXPERIMENTS[experiment]
+    return f"{block}.ga.train_seed" if "train_seed" in _ga_block(experiment)["ga"] else "ga.train_seed"
+
+
+for _i, _task in enumerate(config["tau_sweep"]["tasks"]):
+    _check_task(f"tau_sweep.tasks[{_i}]", _task)
+for _i, _task in enumerate(config["compare"]["tasks"]):
+    _check_task(f"compare.tasks[{_i}]", _task)
+for _p in config["tau_sweep"]["polyaks"]:
+    # Directory names carry two decimals (the paper's sweep); a third would silently round.
+    if abs(round(_p, 2) - _p) > 1e-9:
+        raise WorkflowConfigError(f"config tau_sweep.polyaks: {_p!r} has more than two decimals")
+
+# GA runs of the enabled experiments, their configs (validated now, by the GA's own checks) and
+# their number of evaluate jobs per generation: the DAG is fixed before any job runs.
+GA_RUNS = {}
+GA_CONFIGS = {}
+GA_EVALUATIONS = {}
+for _experiment, _block in GA_EXPERIMENTS.items():
+    _seen = set()
+    for _i, _run in enumerate(config[_block]["runs"]):
+        _check_task(f"{_block}.runs[{_i}].task", _run["task"])
+        if _run["task"] in _seen:
+            raise WorkflowConfigError(f"config {_block}.runs[{_i}].task = {_run['task']!r} is listed twice; "
+                                      "give all its GA seeds in one entry")
+        _seen.add(_run["task"])
+    if not config[_block]["enabled"]:
+        continue
+    GA_RUNS[_experiment] = [(r["task"], s) for r in config[_block]["runs"] for s in r["ga_seeds"]]
+    for _task, _seed in GA_RUNS[_experiment]:
+        _cfg = _ga_run_config(_experiment, _task, _seed)
+        try:
+            _full = load_ga_config(_cfg)
+        except GAConfigError as _err:
+            raise WorkflowConfigError(f"config ga / {_block}.ga (GA run {_experiment} {_task} ga{_seed}): "
+                                      f"{_err}") from None
+        GA_CONFIGS[(_experiment, _task, _seed)] = _cfg
+        GA_EVALUATIONS[(_experiment, _task, _seed)] = [
+            evaluations_in_generation(_full, g) for g in range(_full["generations"])
+        ]
+
+if config["compare"]["enabled"]:
+    for _experiment in GA_RUNS:
+        _train_seed = _ga_run_config(_experiment, "FetchReach-v4", 0).get("train_seed", 0)
+        if _train_seed in config["compare"]["seeds"]:
+            raise WorkflowConfigError(
+                f"config compare.seeds and {_train_seed_field(_experiment)} must be disjoint: seed {_train_seed} "
+                "is in both (the comparison must train on seeds the GA never trained on)")
+
+
+# ---------------------------------------------------------------- helpers for rules and analysis
+
+
+def polyak_str(value):
+    return f"{value:.2f}"
+
+
+def tau_sweep_tasks():
+    return list(config["tau_sweep"]["tasks"]) if config["tau_sweep"]["enabled"] else []
+
+
+def tau_sweep_polyaks():
+    return [polyak_str(p) for p in config["tau_sweep"]["polyaks"]]
+
+
+def tau_sweep_runs():
+    return [
+        res(TAU_SWEEP_REL.format(task=task, polyak=polyak, seed=seed), "run.json")
+        for task in tau_sweep_tasks()
+        for polyak in tau_sweep_polyaks()
+        for seed in config["tau_sweep"]["seeds"]
+    ]
+
+
+def ga_runs(experiment):
+    return list(GA_RUNS.get(experiment, []))
+
+
+def ga_dir(experiment, task, ga_seed):
+    return res(GA_REL.format(experiment=experiment, task=task, ga_seed=ga_seed))
+
+
+def _ga_key(experiment, task, ga_seed):
+    key = (experiment, task, int(ga_seed))
+    if key not in GA_CONFIGS:
+        raise WorkflowConfigError(f"GA run {experiment} {task} ga{ga_seed} is not in the config "
+                                  f"({GA_EXPERIMENTS.get(experiment, experiment)}.runs, enabled)")
+    return key
+
+
+def ga_generations(experiment, task, ga_seed):
+    return range(len(GA_EVALUATIONS[_ga_key(experiment, task, ga_seed)]))
+
+
+def ga_config_file(experiment, task, ga_seed):
+    return f"{ga_dir(experiment, task, ga_seed)}/config.json"
+
+
+def ga_population_files(experiment, task, ga_seed):
+    return [f"{ga_dir(experiment, task, ga_seed)}/gen{g:03d}.json" for g in ga_generations(experiment, task, ga_seed)]
+
+
+def ga_assessed_files(experiment, task, ga_seed):
+    return [f"{ga_dir(experiment, task, ga_seed)}/gen{g:03d}.assessed.json"
+            for g in ga_generations(experiment, task, ga_seed)]
+
+
+def ga_best_file(experiment, task, ga_seed):
+    return f"{ga_dir(experiment, task, ga_seed)}/best.json"
+
+
+def ga_run_dirs(experiment, task, ga_seed, generation):
+    """The run directory of every individual of one generation, in index order."""
+    count = GA_EVALUATIONS[_ga_key(experiment, task, ga_seed)][int(generation)]
+    base = ga_dir(experiment, task, ga_seed)
+    return [f"{base}/runs/gen{int(generation):03d}/ind{i:03d}" for i in range(count)]
+
+
+def compare_tasks():
+    if not config["compare"]["enabled"]:
+        return []
+    if config["compare"]["tasks"]:
+        return list(config["compare"]["tasks"])
+    tasks = []
+    for runs in GA_RUNS.values():
+        tasks.extend(task for task, _ in runs if task not in tasks)
+    return tasks
+
+
+def compare_variants(task):
+    if task not in compare_tasks():
+        return []
+    return ["original"] + [f"{experiment}-ga{seed}" for experiment, runs in GA_RUNS.items()
+                           for run_task, seed in runs if run_task == task]
+
+
+def compare_run(task, variant, seed):
+    return res(f"runs/compare/{task}/{variant}/seed{seed}/run.json")
+
+
+def compare_runs(task):
+    return [compare_run(task, variant, seed) for variant in compare_variants(task) for seed in config["compare"]["seeds"]]
+
+
+def train_flags(settings):
+    """`gaher train` options for a mapping of TrainConfig fields."""
+    flags = []
+    for name, value in settings.items():
+        flag = f"--{name.replace('_', '-')}"
+        flags.append(f"{flag} {' '.join(map(str, value))}" if isinstance(value, list) else f"{flag} {value}")
+    return " ".join(flags)
+
+
+# ---------------------------------------------------------------- input, params and threads functions
+
+
+def all_targets(wildcards):
+    return ALL_TARGETS
+
+
+def run_dir(wildcards, output):
+    return os.path.dirname(output[0])
+
+
+def ga_config_params(wildcards):
+    return GA_CONFIGS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]
+
+
+def ga_evaluate_index(wildcards):
+    return int(wildcards.ind)
+
+
+def ga_generation_runs(wildcards):
+    dirs = ga_run_dirs(wildcards.experiment, wildcards.task, wildcards.ga_seed, wildcards.gen)
+    return [f"{d}/run.json" for d in dirs]
+
+
+def ga_generation_run_dirs(wildcards):
+    return ga_run_dirs(wildcards.experiment, wildcards.task, wildcards.ga_seed, wildcards.gen)
+
+
+def ga_previous_assessed(wildcards):
+    previous = int(wildcards.gen) - 1
+    return f"{ga_dir(wildcards.experiment, wildcards.task, wildcards.ga_seed)}/gen{previous:03d}.assessed.json"
+
+
+def ga_run_assessed(wildcards):
+    return ga_assessed_files(wildcards.experiment, wildcards.task, wildcards.ga_seed)
+
+
+def ga_train_threads(wildcards):
+    return GA_CONFIGS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]["train"]["threads"]
+
+
+def compare_best_input(wildcards):
+    return ga_best_file(wildcards.experiment, wildcards.task, wildcards.ga_seed)
+
+
+def tau_sweep_flags(wildcards):
+    return train_flags(_train_settings(config["tau_sweep"]["train"]))
+
+
+def tau_sweep_threads(wildcards):
+    return _train_settings(config["tau_sweep"]["train"])["threads"]
+
+
+def compare_flags(wildcards):
+    return train_flags(_train_settings(config["compare"]["train"]))
+
+
+def compare_threads(wildcards):
+    return _train_settings(config["compare"]["train"])["threads"]
+
+
+def original_params_flags(wildcards):
+    return train_flags(ORIGINAL_PARAMS)
+
+
+TRAIN_RUNTIME = config["resources"]["train"]["runtime"]
+TRAIN_MEM_MB = config["resources"]["train"]["mem_mb"]
+STEP_RUNTIME = config["resources"]["ga_step"]["runtime"]
+STEP_MEM_MB = config["resources"]["ga_step"]["mem_mb"]

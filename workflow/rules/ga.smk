@@ -1,0 +1,127 @@
+# The GA experiments: per GA run, config.json -> gen000 -> evaluate each individual -> assess ->
+# breed gen001 -> ... -> best.json. Every generation's size is known from the config, so the whole
+# DAG is static and `snakemake -n` lists every training.
+
+for _experiment, _runs in GA_RUNS.items():
+    for _task, _seed in _runs:
+        ALL_TARGETS.append(ga_config_file(_experiment, _task, _seed))
+        ALL_TARGETS.append(ga_best_file(_experiment, _task, _seed))
+
+
+rule ga_config:
+    output:
+        res(GA_REL, "config.json"),
+    params:
+        # The config itself is a param, so changing any GA setting re-runs this GA run.
+        ga_config=ga_config_params,
+    log:
+        log_of(GA_REL, "config"),
+    benchmark:
+        bench_of(GA_REL, "config")
+    resources:
+        runtime=STEP_RUNTIME,
+        mem_mb=STEP_MEM_MB,
+    localrule: True
+    run:
+        from gaher.io import write_json_atomic
+
+        write_json_atomic(output[0], params.ga_config)
+        with open(log[0], "w") as handle:
+            print(f"wrote {output[0]}", file=handle)
+
+
+rule ga_init:
+    input:
+        res(GA_REL, "config.json"),
+    output:
+        res(GA_REL, "gen000.json"),
+    log:
+        log_of(GA_REL, "gen000"),
+    benchmark:
+        bench_of(GA_REL, "gen000")
+    resources:
+        runtime=STEP_RUNTIME,
+        mem_mb=STEP_MEM_MB,
+    localrule: True
+    shell:
+        "gaher ga init --config {input:q} --out {output:q} > {log:q} 2>&1"
+
+
+rule ga_evaluate:
+    # One training per individual (or, for a fitness-cache hit, only the cached run.json).
+    input:
+        res(GA_REL, "gen{gen}.json"),
+    output:
+        res(GA_REL, "runs/gen{gen}/ind{ind}/run.json"),
+    params:
+        run_dir=run_dir,
+        index=ga_evaluate_index,
+    log:
+        log_of(GA_REL, "runs/gen{gen}/ind{ind}"),
+    benchmark:
+        bench_of(GA_REL, "runs/gen{gen}/ind{ind}")
+    threads: ga_train_threads
+    resources:
+        runtime=TRAIN_RUNTIME,
+        mem_mb=TRAIN_MEM_MB,
+    shell:
+        # A clean directory: an interrupted attempt may have left a progress.csv behind.
+        "rm -rf {params.run_dir:q} && "
+        "gaher ga evaluate --population {input:q} --index {params.index} --out {params.run_dir:q} > {log:q} 2>&1"
+
+
+rule ga_assess:
+    input:
+        population=res(GA_REL, "gen{gen}.json"),
+        runs=ga_generation_runs,
+    output:
+        res(GA_REL, "gen{gen}.assessed.json"),
+    params:
+        run_dirs=ga_generation_run_dirs,
+    log:
+        log_of(GA_REL, "gen{gen}.assessed"),
+    benchmark:
+        bench_of(GA_REL, "gen{gen}.assessed")
+    resources:
+        runtime=STEP_RUNTIME,
+        mem_mb=STEP_MEM_MB,
+    localrule: True
+    shell:
+        "gaher ga assess --population {input.population:q} --runs {params.run_dirs:q} --out {output:q} > {log:q} 2>&1"
+
+
+rule ga_breed:
+    input:
+        ga_previous_assessed,
+    output:
+        res(GA_REL, "gen{gen}.json"),
+    wildcard_constraints:
+        # gen000 comes from ga_init.
+        gen=r"(?!000)\d{3}",
+    log:
+        log_of(GA_REL, "gen{gen}"),
+    benchmark:
+        bench_of(GA_REL, "gen{gen}")
+    resources:
+        runtime=STEP_RUNTIME,
+        mem_mb=STEP_MEM_MB,
+    localrule: True
+    shell:
+        "gaher ga breed --assessed {input:q} --out {output:q} > {log:q} 2>&1"
+
+
+rule ga_best:
+    input:
+        ga_run_assessed,
+    output:
+        res(GA_REL, "best.json"),
+    log:
+        log_of(GA_REL, "best"),
+    benchmark:
+        bench_of(GA_REL, "best")
+    resources:
+        runtime=STEP_RUNTIME,
+        mem_mb=STEP_MEM_MB,
+    localrule: True
+    shell:
+        "gaher ga best --assessed {input:q} --out {output:q} > {log:q} 2>&1"

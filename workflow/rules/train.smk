@@ -1,0 +1,72 @@
+# Plain trainings: the tau sweep (Fig. 1) and the comparison of original vs GA parameters
+# (Fig. 2-4). Both train every epoch (--no-stop) so that the curves are complete.
+
+ALL_TARGETS.extend(tau_sweep_runs())
+for _task in compare_tasks():
+    ALL_TARGETS.extend(compare_runs(_task))
+
+
+rule tau_sweep_train:
+    output:
+        run=res(TAU_SWEEP_REL, "run.json"),
+        progress=res(TAU_SWEEP_REL, "progress.csv"),
+    params:
+        run_dir=run_dir,
+        flags=tau_sweep_flags,
+    log:
+        log_of(TAU_SWEEP_REL),
+    benchmark:
+        bench_of(TAU_SWEEP_REL)
+    threads: tau_sweep_threads
+    resources:
+        runtime=TRAIN_RUNTIME,
+        mem_mb=TRAIN_MEM_MB,
+    shell:
+        "rm -rf {params.run_dir:q} && "
+        "gaher train --task {wildcards.task} --seed {wildcards.seed} --polyak {wildcards.polyak} "
+        "{params.flags} --no-stop --out {params.run_dir:q} > {log:q} 2>&1"
+
+
+rule compare_train_original:
+    output:
+        run=res(COMPARE_ORIGINAL_REL, "run.json"),
+        progress=res(COMPARE_ORIGINAL_REL, "progress.csv"),
+    params:
+        run_dir=run_dir,
+        flags=compare_flags,
+        original=original_params_flags,
+    log:
+        log_of(COMPARE_ORIGINAL_REL),
+    benchmark:
+        bench_of(COMPARE_ORIGINAL_REL)
+    threads: compare_threads
+    resources:
+        runtime=TRAIN_RUNTIME,
+        mem_mb=TRAIN_MEM_MB,
+    shell:
+        "rm -rf {params.run_dir:q} && "
+        "gaher train --task {wildcards.task} --seed {wildcards.seed} {params.original} "
+        "{params.flags} --no-stop --out {params.run_dir:q} > {log:q} 2>&1"
+
+
+rule compare_train_ga:
+    input:
+        best=compare_best_input,
+    output:
+        run=res(COMPARE_GA_REL, "run.json"),
+        progress=res(COMPARE_GA_REL, "progress.csv"),
+    params:
+        run_dir=run_dir,
+        flags=compare_flags,
+    log:
+        log_of(COMPARE_GA_REL),
+    benchmark:
+        bench_of(COMPARE_GA_REL)
+    threads: compare_threads
+    resources:
+        runtime=TRAIN_RUNTIME,
+        mem_mb=TRAIN_MEM_MB,
+    shell:
+        "rm -rf {params.run_dir:q} && "
+        "gaher train --task {wildcards.task} --seed {wildcards.seed} --params-from {input.best:q} "
+        "{params.flags} --no-stop --out {params.run_dir:q} > {log:q} 2>&1"
