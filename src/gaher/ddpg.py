@@ -156,24 +156,29 @@ class DDPG:
         self.critic_target.flat.copy_(self.critic.flat)
         self.actor_opt = Adam(self.actor, pi_lr)
         self.critic_opt = Adam(self.critic, q_lr)
+        self._prepare(self.actor_target, self.critic_target)
 
     def _prepare(self, *nets: FlatMLP) -> None:
         for net in nets:
             net.prepare(self.precision)
 
     def act(self, inputs: torch.Tensor) -> torch.Tensor:
-        """Deterministic actions for normalised inputs [o_n, g_n]."""
-        self._prepare(self.actor)
+        """Deterministic actions for normalised inputs [o_n, g_n].
+
+        Acting is always fp32: a handful of rows per step, where a bf16 cast of the weights
+        would cost more than it saves.
+        """
+        self.actor.prepare("fp32")
         out, _ = self.actor.forward(inputs)
         return torch.tanh(out) * self.max_u
 
     def q_value(self, inputs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
-        self._prepare(self.critic)
+        self.critic.prepare("fp32")
         q, _ = self.critic.forward(torch.cat([inputs, actions / self.max_u], dim=1))
         return q
 
     def critic_target_values(self, inputs2: torch.Tensor, rewards: torch.Tensor) -> torch.Tensor:
-        """y = clip(r + gamma * Q'(o2, g, pi'(o2, g)), -clip_return, 0); targets must be prepared."""
+        """y = clip(r + gamma * Q'(o2, g, pi'(o2, g)), -clip_return, 0), with the prepared targets."""
         a2_pre, _ = self.actor_target.forward(inputs2)
         q2, _ = self.critic_target.forward(torch.cat([inputs2, torch.tanh(a2_pre)], dim=1))
         return torch.clamp(rewards.view(-1, 1) + self.gamma * q2, -self.clip_return, 0.0)
@@ -181,7 +186,8 @@ class DDPG:
     def update(self, inputs: torch.Tensor, inputs2: torch.Tensor, actions: torch.Tensor, rewards: torch.Tensor
                ) -> UpdateStats:
         """One gradient step of critic and actor on a batch; inputs are normalised [o, g]."""
-        self._prepare(self.actor, self.critic, self.actor_target, self.critic_target)
+        # The targets change once per cycle and are prepared then (update_targets).
+        self._prepare(self.actor, self.critic)
         batch = inputs.shape[0]
         target = self.critic_target_values(inputs2, rewards)
 
@@ -208,3 +214,4 @@ class DDPG:
         """target <- polyak * target + (1 - polyak) * main (baselines' semantics, once per cycle)."""
         for main, target in ((self.actor, self.actor_target), (self.critic, self.critic_target)):
             target.flat.mul_(self.polyak).add_(main.flat, alpha=1.0 - self.polyak)
+        self._prepare(self.actor_target, self.critic_target)

@@ -35,11 +35,12 @@ def _fetch_factory(env_id: str) -> str:
 
 
 class _FetchUtils:
-    """gymnasium-robotics' mujoco_utils with a vectorised ``robot_get_obs``.
+    """gymnasium-robotics' mujoco_utils with joint addresses looked up once, not on every step.
 
-    The stock function looks every robot joint up by name on every step, which costs as much as
-    the physics itself; reading precomputed qpos/qvel addresses gives the same arrays
-    (tests/test_tasks.py checks equality with the stock environment).
+    The stock ``robot_get_obs`` looks every robot joint up by name on every step, which costs as
+    much as the physics itself; reading precomputed qpos/qvel addresses gives the same arrays
+    (tests/test_trainer.py checks equality with the stock environment). ``set_joint_qpos`` on a
+    one-dof joint likewise writes its cached address.
     """
 
     def __init__(self, module, model, joint_names: tuple[str, ...]) -> None:
@@ -47,15 +48,25 @@ class _FetchUtils:
         import numpy as np
 
         self._module = module
-        ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in joint_names if n.startswith("robot")]
+        joint_ids = {n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in joint_names}
+        robot_ids = [i for n, i in joint_ids.items() if n.startswith("robot")]
         one_dof = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
-        if not all(model.jnt_type[i] in one_dof for i in ids):
+        if not all(model.jnt_type[i] in one_dof for i in robot_ids):
             raise ValueError("fast joint reads assume hinge or slide robot joints")
-        self._qpos_adr = np.array([model.jnt_qposadr[i] for i in ids])
-        self._qvel_adr = np.array([model.jnt_dofadr[i] for i in ids])
+        self._qpos_adr = np.array([model.jnt_qposadr[i] for i in robot_ids])
+        self._qvel_adr = np.array([model.jnt_dofadr[i] for i in robot_ids])
+        self._set_adr = {n: int(model.jnt_qposadr[i]) for n, i in joint_ids.items() if model.jnt_type[i] in one_dof}
 
     def robot_get_obs(self, model, data, joint_names):
         return data.qpos[self._qpos_adr], data.qvel[self._qvel_adr]
+
+    def set_joint_qpos(self, model, data, name, value):
+        # Called twice per step to hold a blocked gripper shut; the name lookup is cached.
+        address = self._set_adr.get(name)
+        if address is None:
+            self._module.set_joint_qpos(model, data, name, value)
+        else:
+            data.qpos[address] = value
 
     def __getattr__(self, name: str):
         return getattr(self._module, name)
