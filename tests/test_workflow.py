@@ -39,7 +39,9 @@ def _copy_workflow(dst: Path) -> Path:
 
 def _env() -> dict[str, str]:
     # The jobs' shell commands call `gaher`: the interpreter's own bin directory comes first.
-    return {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+    # Unbuffered, so that a log file shows each finished job as it happens (the interruption
+    # test reads it while Snakemake runs).
+    return {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}", "PYTHONUNBUFFERED": "1"}
 
 
 def _snakemake(cwd: Path, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:
@@ -276,6 +278,12 @@ def _training_processes(wf: Path) -> list[tuple[int, str]]:
     return found
 
 
+def _default_sigint() -> None:
+    """A test runner started in the background (CI) inherits SIGINT as ignored, and so would
+    Snakemake, which then never sees the interruption: restore the default in the child."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _wait(predicate, timeout: float, what: str, proc: subprocess.Popen | None = None):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -301,7 +309,7 @@ def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
     # 1. SIGINT (Ctrl-C) once a training has finished.
     with log1.open("w") as out:
         proc = subprocess.Popen(args, cwd=wf, env=_env(), stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL)
+                                stdin=subprocess.DEVNULL, preexec_fn=_default_sigint)
         try:
             _wait(lambda: _finished_outputs(log1.read_text()), 300, "a finished training", proc)
             proc.send_signal(signal.SIGINT)
@@ -320,7 +328,7 @@ def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
     log2 = tmp_path / "second.log"
     with log2.open("w") as out:
         proc = subprocess.Popen(args, cwd=wf, env=_env(), stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL)
+                                stdin=subprocess.DEVNULL, preexec_fn=_default_sigint)
         try:
             pid, cmdline = _wait(lambda: _training_processes(wf)[:1], 300, "a training job", proc)[0]
             os.kill(pid, signal.SIGKILL)
