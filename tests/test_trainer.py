@@ -110,3 +110,16 @@ def test_fast_joint_reads_give_the_stock_observations(env_id):
             assert np.array_equal(obs_f[key], obs_s[key])
         action = rng.uniform(-1, 1, 4)
         obs_f, obs_s = fast.step(action)[0], stock.step(action)[0]
+
+
+def test_params_from_file_sets_searched_parameters_but_explicit_flags_win(tmp_path):
+    best = tmp_path / "best.json"
+    best.write_text(json.dumps({"params": {"polyak": 0.5, "gamma": 0.9}, "fitness": 0.5}))
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "gaher", "train", "--epochs", "1", "--n-cycles", "1", "--n-batches", "1",
+           "--batch-size", "8", "--n-test-rollouts", "1", "--hidden", "8", "--params-from", str(best),
+           "--gamma=0.97", "--out", str(out)]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    config = json.loads((out / "run.json").read_text())["config"]
+    assert (config["polyak"], config["gamma"]) == (0.5, 0.97)

@@ -74,7 +74,8 @@ def train_main(argv: list[str]) -> int:
     values["stop"] = not args.no_stop
     try:
         if args.params_from is not None:
-            explicit = {a.dest for a in parser._actions if any(opt in argv for opt in a.option_strings)}
+            given = {arg.split("=", 1)[0] for arg in argv if arg.startswith("--")}
+            explicit = {a.dest for a in parser._actions if given.intersection(a.option_strings)}
             for name, value in _params_from(args.params_from).items():
                 if name not in explicit:
                     values[name] = value
