@@ -135,7 +135,8 @@ def test_a_failed_run_stops_assess_naming_the_run(tmp_path, monkeypatch, trainer
 
 def test_evaluate_reports_a_failed_training(tmp_path, monkeypatch, capsys):
     def train(cfg, out_dir):
-        return {"status": "error", "message": "NaN in the critic"}
+        # The trainer's contract: write run.json with status 'error', then raise.
+        raise RuntimeError("NaN in the critic")
 
     monkeypatch.setitem(sys.modules, "gaher.trainer", types.SimpleNamespace(train=train))
     write_json_atomic(tmp_path / "ga.json", {"population_size": 2, "generations": 1})

@@ -51,10 +51,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         cfg = TrainConfig.from_dict({**config["train"], **ind["params"], "seed": config["train_seed"]})
     except ConfigError as err:
         raise GAError(f"individual {ind['id']}: {err}") from None
-    record = train(cfg, out)
-    if record.get("status") == "error":
-        print(f"gaher ga evaluate: training of {ind['id']} in {out} failed: {record.get('message')}",
-              file=sys.stderr)
+    try:
+        train(cfg, out)
+    except Exception as err:  # the trainer has written run.json with status 'error'
+        print(f"gaher ga evaluate: training of {ind['id']} in {out} failed: {err}", file=sys.stderr)
         return 1
     return 0
 
