@@ -284,6 +284,20 @@ def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+def _run_and_disturb(args: list[str], wf: Path, log: Path, disturb) -> int:
+    """Start snakemake with its output in ``log``, call ``disturb(proc)``; return the exit code."""
+    with log.open("w") as out:
+        proc = subprocess.Popen(args, cwd=wf, env=_env(), stdout=out, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL, preexec_fn=_default_sigint)
+        try:
+            disturb(proc)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    return proc.returncode
+
+
 def _wait(predicate, timeout: float, what: str, proc: subprocess.Popen | None = None):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -307,18 +321,14 @@ def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
     log1 = tmp_path / "first.log"
 
     # 1. SIGINT (Ctrl-C) once a training has finished.
-    with log1.open("w") as out:
-        proc = subprocess.Popen(args, cwd=wf, env=_env(), stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, preexec_fn=_default_sigint)
-        try:
-            _wait(lambda: _finished_outputs(log1.read_text()), 300, "a finished training", proc)
-            proc.send_signal(signal.SIGINT)
-            proc.wait(timeout=120)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
+    def interrupt(proc: subprocess.Popen) -> None:
+        _wait(lambda: _finished_outputs(log1.read_text()), 300, "a finished training", proc)
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=120)
+
+    returncode = _run_and_disturb(args, wf, log1, interrupt)
     first = log1.read_text()
-    assert proc.returncode != 0, first[-3000:]
+    assert returncode != 0, first[-3000:]
     finished = _finished_outputs(first)
     before = _snapshot(wf, finished)
     for path in (wf / results).rglob("run.json"):
@@ -326,18 +336,18 @@ def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
 
     # 2. Resume, and kill -9 a training job: Snakemake reports it with its log.
     log2 = tmp_path / "second.log"
-    with log2.open("w") as out:
-        proc = subprocess.Popen(args, cwd=wf, env=_env(), stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, preexec_fn=_default_sigint)
-        try:
-            pid, cmdline = _wait(lambda: _training_processes(wf)[:1], 300, "a training job", proc)[0]
-            os.kill(pid, signal.SIGKILL)
-            proc.wait(timeout=300)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
+    killed: list[str] = []
+
+    def kill_a_training(proc: subprocess.Popen) -> None:
+        pid, cmdline = _wait(lambda: _training_processes(wf)[:1], 300, "a training job", proc)[0]
+        killed.append(cmdline)
+        os.kill(pid, signal.SIGKILL)
+        proc.wait(timeout=300)
+
+    returncode = _run_and_disturb(args, wf, log2, kill_a_training)
     second = log2.read_text()
-    assert proc.returncode != 0, second[-3000:]
+    assert returncode != 0, second[-3000:]
+    cmdline = killed[0]
     run_dir = cmdline.split("--out ", 1)[1].split()[0]
     killed_log = run_dir.replace(f"{results}/", f"{results}/logs/", 1) + ".log"
     assert "Error in rule ga_evaluate" in second
