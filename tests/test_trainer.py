@@ -10,7 +10,7 @@ import pytest
 
 from gaher.config import ConfigError, TrainConfig
 from gaher.tasks import make_fetch_env
-from gaher.trainer import PROGRESS_COLUMNS, WALL_CLOCK_COLUMNS, train
+from gaher.trainer import PROGRESS_COLUMNS, WALL_CLOCK_COLUMNS, success_rate, train
 
 TINY = {"task": "FetchReach-v4", "epochs": 2, "n_cycles": 2, "n_batches": 3, "batch_size": 32,
         "n_test_rollouts": 1, "hidden": (16, 16), "stop": False}
@@ -123,3 +123,11 @@ def test_params_from_file_sets_searched_parameters_but_explicit_flags_win(tmp_pa
     assert done.returncode == 0, done.stderr
     config = json.loads((out / "run.json").read_text())["config"]
     assert (config["polyak"], config["gamma"]) == (0.5, 0.97)
+
+
+@pytest.mark.parametrize(("k", "n", "threshold"), [(7, 10, 0.7), (17, 20, 0.85), (9, 10, 0.9), (14, 20, 0.7)])
+def test_success_rate_is_exact_so_thresholds_are_met(k, n, threshold):
+    flags = np.array([True] * k + [False] * (n - k))
+    rate = success_rate(flags)
+    assert rate == k / n
+    assert rate >= threshold

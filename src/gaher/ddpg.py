@@ -9,7 +9,10 @@ The losses are baselines HER's (Plappert et al. 2018):
   y        = clip(r + gamma * Q'(o2, g, pi'(o2, g)), -1/(1-gamma), 0)
   L_critic = mean((y - Q(o, g, u))^2)
   L_actor  = -mean(Q(o, g, pi(o, g))) + action_l2 * mean((pi / max_u)^2)
-Both gradients come from the same main parameters before either Adam step.
+Both gradients come from the same main parameters before either Adam step. With W workers,
+baselines' MpiAdam (``scale_grad_by_procs=False``) steps on the sum of the W workers' gradients of
+their own batch means, which is W times the gradient of the mean over the union of their batches:
+``workers`` is that W.
 """
 
 from __future__ import annotations
@@ -130,6 +133,7 @@ class DDPG:
 
     def __init__(
         self,
+        *,
         input_dim: int,
         action_dim: int,
         max_u: float,
@@ -141,10 +145,13 @@ class DDPG:
         action_l2: float,
         generator: torch.Generator,
         precision: str = "fp32",
+        workers: int = 1,
     ) -> None:
         if precision not in PRECISIONS:
             raise ValueError(f"precision {precision!r} is not one of {PRECISIONS}")
-        self.action_dim, self.max_u = action_dim, max_u
+        if workers < 1:
+            raise ValueError(f"workers = {workers!r} must be >= 1")
+        self.action_dim, self.max_u, self.workers = action_dim, max_u, workers
         self.gamma, self.polyak, self.action_l2, self.precision = gamma, polyak, action_l2, precision
         # gamma = 1 makes baselines' clip 1/(1-gamma) a division by zero: the lower clip vanishes.
         self.clip_return = math.inf if gamma >= 1.0 else 1.0 / (1.0 - gamma)
@@ -177,7 +184,7 @@ class DDPG:
         q, _ = self.critic.forward(torch.cat([inputs, actions / self.max_u], dim=1))
         return q
 
-    def critic_target_values(self, inputs2: torch.Tensor, rewards: torch.Tensor) -> torch.Tensor:
+    def td_targets(self, inputs2: torch.Tensor, rewards: torch.Tensor) -> torch.Tensor:
         """y = clip(r + gamma * Q'(o2, g, pi'(o2, g)), -clip_return, 0), with the prepared targets."""
         a2_pre, _ = self.actor_target.forward(inputs2)
         q2, _ = self.critic_target.forward(torch.cat([inputs2, torch.tanh(a2_pre)], dim=1))
@@ -185,25 +192,30 @@ class DDPG:
 
     def update(self, inputs: torch.Tensor, inputs2: torch.Tensor, actions: torch.Tensor, rewards: torch.Tensor
                ) -> UpdateStats:
-        """One gradient step of critic and actor on a batch; inputs are normalised [o, g]."""
+        """One gradient step of critic and actor on a batch; inputs are normalised [o, g].
+
+        The batch is the union of the W workers' batches, in equal parts; the losses returned are
+        its means, the gradients stepped on are the sum of the per-worker means' gradients.
+        """
         # The targets change once per cycle and are prepared then (update_targets).
         self._prepare(self.actor, self.critic)
         batch = inputs.shape[0]
-        target = self.critic_target_values(inputs2, rewards)
+        target = self.td_targets(inputs2, rewards)
 
         q, critic_inputs = self.critic.forward(torch.cat([inputs, actions / self.max_u], dim=1))
         td = q - target
         critic_loss = td.square().mean()
-        self.critic.backward(td * (2.0 / batch), critic_inputs, weight_grads=True, input_cols=None)
+        # The sum over W workers of their batch means weighs each sample W / batch.
+        self.critic.backward(td * (2.0 * self.workers / batch), critic_inputs, weight_grads=True, input_cols=None)
 
         a_pre, actor_inputs = self.actor.forward(inputs)
         p = torch.tanh(a_pre)  # pi / max_u
         q_pi, q_pi_inputs = self.critic.forward(torch.cat([inputs, p], dim=1))
         actor_loss = -q_pi.mean() + self.action_l2 * p.square().mean()
         action_cols = slice(inputs.shape[1], inputs.shape[1] + self.action_dim)
-        d_q = torch.full_like(q_pi, -1.0 / batch)
+        d_q = torch.full_like(q_pi, -self.workers / batch)
         d_p = self.critic.backward(d_q, q_pi_inputs, weight_grads=False, input_cols=action_cols)
-        d_p = d_p + p * (2.0 * self.action_l2 / p.numel())
+        d_p = d_p + p * (2.0 * self.action_l2 * self.workers / p.numel())
         self.actor.backward(d_p * (1.0 - p.square()), actor_inputs, weight_grads=True, input_cols=None)
 
         self.critic_opt.step()

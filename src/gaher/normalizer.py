@@ -1,8 +1,11 @@
 """Running mean/std normaliser of observations and goals, as in baselines HER.
 
 baselines keeps running sums (not a Welford update) and recomputes the statistics after each
-stored batch: mean = sum / n, std = sqrt(max(eps^2, sumsq / n - mean^2)); normalised inputs are
-clipped to [-clip, clip]. We accumulate in float64 (baselines: float32), see docs/deviations.md.
+stored batch: mean = sum / count, std = sqrt(max(eps^2, sumsq / count - mean^2)); normalised
+inputs are clipped to [-clip, clip]. Its count variable starts at one (``tf.ones_initializer`` in
+baselines/her/normalizer.py) and each worker adds the MPI mean of the workers' sums and counts, so
+with W workers after n samples in all, mean = sum / (W + n): ``initial_count`` is that W. We
+accumulate in float64 (baselines: float32), see docs/deviations.md.
 """
 
 from __future__ import annotations
@@ -12,12 +15,14 @@ import torch
 
 
 class Normalizer:
-    def __init__(self, size: int, eps: float = 0.01, clip: float = 5.0) -> None:
+    def __init__(self, size: int, eps: float = 0.01, clip: float = 5.0, initial_count: int = 1) -> None:
+        if initial_count < 0:
+            raise ValueError(f"initial_count = {initial_count!r} must be >= 0")
         self.eps = eps
         self.clip = clip
         self.sum = np.zeros(size, dtype=np.float64)
         self.sumsq = np.zeros(size, dtype=np.float64)
-        self.count = 0
+        self.count = initial_count
         self.mean = torch.zeros(size, dtype=torch.float32)
         self.std = torch.ones(size, dtype=torch.float32)
 

@@ -21,7 +21,7 @@ Policy = Callable[[np.ndarray, np.ndarray], torch.Tensor]
 @dataclass
 class RolloutResult:
     episodes: EpisodeBatch
-    success: np.ndarray  # info["is_success"] at each episode's last step
+    success: np.ndarray  # bool: info["is_success"] at each episode's last step
     q_sum: float  # sum of Q(s, a) over all steps, when asked for
     steps: int
 
@@ -71,7 +71,7 @@ class RolloutWorker:
         o[:, 0] = [obs["observation"] for obs in first]
         ag[:, 0] = [obs["achieved_goal"] for obs in first]
         goal = np.stack([obs["desired_goal"] for obs in first]).astype(np.float32)
-        success = np.zeros(n, dtype=np.float32)
+        success = np.zeros(n, dtype=bool)
         q_sum = 0.0
         for t in range(horizon):
             g[:, t] = goal
@@ -86,5 +86,5 @@ class RolloutWorker:
                 o[i, t + 1] = obs["observation"]
                 ag[i, t + 1] = obs["achieved_goal"]
                 if t == horizon - 1:
-                    success[i] = float(info["is_success"])
+                    success[i] = bool(info["is_success"])
         return RolloutResult(EpisodeBatch(o=o, ag=ag, g=g, u=u), success, q_sum, n * horizon)

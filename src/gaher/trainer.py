@@ -1,9 +1,9 @@
 """One DDPG+HER training run, epoch by epoch, as baselines HER runs it.
 
 An epoch is n_cycles cycles; a cycle is one episode in each of W x rollout_batch_size environments,
-n_batches updates on W x batch_size relabelled transitions (baselines averages the W workers'
-gradients of their 256-sample means, which equals one step on the union), then one polyak update
-of the targets. Each epoch ends with deterministic test episodes; its test success rate decides
+n_batches updates on W x batch_size relabelled transitions (baselines' MpiAdam steps on the sum of
+the W workers' gradients of their batch_size-sample means; we step on the same sum, computed on the
+union of their batches), then one polyak update of the targets. Each epoch ends with deterministic test episodes; its test success rate decides
 the stop rule (the paper's fitness counts epochs until it first reaches the threshold).
 """
 
@@ -70,6 +70,11 @@ def git_commit() -> str | None:
     return out.stdout.strip() or None
 
 
+def success_rate(flags: np.ndarray) -> float:
+    """Share of successful episodes, k / n exactly (a float32 mean would miss thresholds like 0.7)."""
+    return int(np.count_nonzero(flags)) / flags.size
+
+
 def progress_csv(rows: list[dict[str, Any]]) -> str:
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=PROGRESS_COLUMNS, lineterminator="\n")
@@ -102,14 +107,16 @@ class Trainer:
         sample_obs = env.reset(seed=0)[0]
         dims = {"o": sample_obs["observation"].size, "g": sample_obs["desired_goal"].size,
                 "u": env.action_space.shape[0]}
-        self.o_norm = Normalizer(dims["o"], cfg.norm_eps, cfg.norm_clip)
-        self.g_norm = Normalizer(dims["g"], cfg.norm_eps, cfg.norm_clip)
+        # baselines' normaliser counts start at 1 in each of the W workers.
+        self.o_norm = Normalizer(dims["o"], cfg.norm_eps, cfg.norm_clip, initial_count=cfg.workers)
+        self.g_norm = Normalizer(dims["g"], cfg.norm_eps, cfg.norm_clip, initial_count=cfg.workers)
         # Each baselines worker keeps its own buffer of buffer_size transitions.
         self.buffer = ReplayBuffer(cfg.buffer_size * cfg.workers, task.horizon, dims)
         generator = torch.Generator().manual_seed(int(torch_seq.generate_state(1)[0]))
         self.agent = DDPG(
-            dims["o"] + dims["g"], dims["u"], self.max_u, cfg.hidden, cfg.gamma, cfg.polyak, cfg.q_lr,
-            cfg.pi_lr, cfg.action_l2, generator, cfg.precision,
+            input_dim=dims["o"] + dims["g"], action_dim=dims["u"], max_u=self.max_u, hidden=cfg.hidden,
+            gamma=cfg.gamma, polyak=cfg.polyak, q_lr=cfg.q_lr, pi_lr=cfg.pi_lr, action_l2=cfg.action_l2,
+            generator=generator, precision=cfg.precision, workers=cfg.workers,
         )
 
     def _inputs(self, o: np.ndarray, g: np.ndarray) -> torch.Tensor:
@@ -168,7 +175,7 @@ class Trainer:
         mean_q = q_sum / steps
         if not math.isfinite(mean_q):
             raise Diverged(f"test Q became non-finite ({mean_q})")
-        return float(np.mean(np.concatenate(successes))), mean_q
+        return success_rate(np.concatenate(successes)), mean_q
 
 
 def train(cfg: TrainConfig, out_dir: Path, log=print) -> dict[str, Any]:
@@ -199,7 +206,7 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> dict[str, Any]:
             rows.append({
                 "epoch": epoch, "env_steps": env_steps, "episodes": episodes, "updates": updates,
                 "wall_s": round(time.perf_counter() - start, 3), "test/success_rate": test_success,
-                "train/success_rate": float(np.mean(np.concatenate(train_success))), "test/mean_Q": mean_q,
+                "train/success_rate": success_rate(np.concatenate(train_success)), "test/mean_Q": mean_q,
                 "train/critic_loss": critic_loss, "train/actor_loss": actor_loss,
             })
             write_text_atomic(out_dir / "progress.csv", progress_csv(rows))
