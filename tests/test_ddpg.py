@@ -92,7 +92,7 @@ def test_mlp_backward_matches_autograd():
 def test_td_targets_match_independent_reference():
     agent = _agent()
     _perturb_targets(agent)
-    o, o2, u, r = _batch()
+    _, o2, _, r = _batch()
     actor_t, critic_t = _params(agent.actor_target), _params(agent.critic_target)
     q2 = _run(critic_t, torch.cat([o2, torch.tanh(_run(actor_t, o2))], 1))
     expected = torch.clamp(r.view(-1, 1) + GAMMA * q2, -1.0 / (1.0 - GAMMA), 0.0)

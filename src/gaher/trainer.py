@@ -3,8 +3,9 @@
 An epoch is n_cycles cycles; a cycle is one episode in each of W x rollout_batch_size environments,
 n_batches updates on W x batch_size relabelled transitions (baselines' MpiAdam steps on the sum of
 the W workers' gradients of their batch_size-sample means; we step on the same sum, computed on the
-union of their batches), then one polyak update of the targets. Each epoch ends with deterministic test episodes; its test success rate decides
-the stop rule (the paper's fitness counts epochs until it first reaches the threshold).
+union of their batches), then one polyak update of the targets. Each epoch ends with deterministic
+test episodes; its test success rate decides the stop rule (the paper's fitness counts epochs
+until it first reaches the threshold).
 """
 
 from __future__ import annotations
