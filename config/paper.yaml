@@ -74,6 +74,10 @@ compare:
   enabled: true
   tasks: []
   seeds: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
+  # Named parameter sets beside the GA-found ones: baselines' originals and the paper's Table 1.
+  param_sets: [original, paper_table1]
+  stop: false
+  per_task: {}
   train: {}
 
 resources:

@@ -13,7 +13,8 @@ ANALYSIS_RULES = {"aggregate_runs", "aggregate_ga", "summarise_curves", "table_p
                   "plot_curves", "plot_ga_progress", "paper_numbers", "paper_pdf", "all"}
 FIGURES = [f"figures/{name}.{ext}" for name in ("tau_sweep_epochs", "tau_sweep_env_steps", "polyak_gamma_epochs",
                                                 "polyak_gamma_env_steps", "all_params_epochs",
-                                                "all_params_env_steps", "ga_progress") for ext in ("pdf", "png")]
+                                                "all_params_env_steps", "param_sets_epochs",
+                                                "param_sets_env_steps", "ga_progress") for ext in ("pdf", "png")]
 TABLES = [f"tables/{name}.{ext}" for name in ("table_params", "table_epochs") for ext in ("csv", "md", "tex")]
 LATEX = shutil.which("latexmk") is not None and shutil.which("pdflatex") is not None
 
@@ -52,6 +53,7 @@ def test_reference_config_regenerates_everything_from_raw_logs(tmp_path):
         assert (results / "paper/report.pdf").read_bytes().startswith(b"%PDF-")
     epochs = (results / "tables/table_epochs.md").read_text()
     assert "original (baselines)" in epochs and "GA over all six" in epochs
+    assert "paper's Table 1 (GA-found)" in epochs
 
     report = tmp_path / "report.html"
     snakemake("--configfile", str(reference), str(override), "--report", str(report))

@@ -24,7 +24,7 @@ REPO = Path(__file__).resolve().parents[1]
 TINY = REPO / "tests" / "data" / "tiny_config.yaml"
 BIN = Path(sys.executable).parent
 SNAKEMAKE = str(BIN / "snakemake") if (BIN / "snakemake").exists() else (shutil.which("snakemake") or "snakemake")
-TRAINING_RULES = {"ga_evaluate", "tau_sweep_train", "compare_train_original", "compare_train_ga"}
+TRAINING_RULES = {"ga_evaluate", "tau_sweep_train", "compare_train_param_set", "compare_train_ga"}
 
 
 def _copy_workflow(dst: Path) -> Path:
@@ -107,7 +107,7 @@ def test_dry_run_lists_every_job_of_the_default_config(tmp_path):
     assert stats["ga_breed"] == n_ga * (ga["generations"] - 1)
     sweep = cfg["tau_sweep"]
     assert stats["tau_sweep_train"] == len(sweep["tasks"]) * len(sweep["polyaks"]) * len(sweep["seeds"])
-    assert stats["compare_train_original"] == len(cfg["compare"]["seeds"])
+    assert stats["compare_train_param_set"] == len(cfg["compare"]["param_sets"]) * len(cfg["compare"]["seeds"])
     assert stats["compare_train_ga"] == n_ga * len(cfg["compare"]["seeds"])
 
 
@@ -129,7 +129,7 @@ def test_dry_run_of_the_paper_config(tmp_path):
     # 10 + 2 polyak-gamma runs and 5 all-parameter runs, each 30 x 30 trainings.
     assert stats["ga_evaluate"] == 17 * 30 * 30
     assert stats["tau_sweep_train"] == 5 * 3
-    assert stats["compare_train_original"] == 5 * 10
+    assert stats["compare_train_param_set"] == 5 * 10 * 2  # original and paper_table1
     assert stats["compare_train_ga"] == 17 * 10
 
 
@@ -142,6 +142,10 @@ def test_dry_run_of_the_paper_config(tmp_path):
         ({"compare": {"seeds": [0, 1]}}, "compare.seeds"),
         ({"tau_sweep": {"polyaks": [0.125]}}, "tau_sweep.polyaks"),
         ({"train": {"epochs": "many"}}, "epochs"),
+        ({"compare": {"param_sets": ["original", "paper_table2"]}},
+         "compare.param_sets[1]: unknown parameter set 'paper_table2'"),
+        ({"compare": {"per_task": {"FetchFly-v9": {"seeds": [7]}}}}, "compare.per_task key 'FetchFly-v9'"),
+        ({"compare": {"per_task": {"FetchReach-v4": {"seeds": [0]}}}}, "compare.per_task.FetchReach-v4.seeds"),
     ],
 )
 def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, change, named):
@@ -155,6 +159,32 @@ def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, ch
     assert not (wf / "results").exists(), "a job ran although the config is invalid"
     if named == "compare.seeds":
         assert "ga.train_seed" in result.stderr
+
+
+def test_named_parameter_sets_expand_per_task_with_their_own_seeds_and_values(tmp_path):
+    """The hard-task config: every set x task x that task's seeds, no GA job, each set's values on
+    its command line (taken from gaher.param_sets, hence from the paper's Table 1)."""
+    from gaher.param_sets import PARAM_SETS
+
+    wf = _copy_workflow(tmp_path)
+    result = _snakemake(wf, "-n", "-p", "--cores", "2", "--configfile", "config/hard_tasks.yaml")
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = result.stdout + result.stderr
+    stats = _job_stats(out)
+    cfg = yaml.safe_load((REPO / "config" / "hard_tasks.yaml").read_text())["compare"]
+    seeds = {t: cfg["per_task"].get(t, {}).get("seeds", cfg["seeds"]) for t in cfg["tasks"]}
+    assert stats["compare_train_param_set"] == len(cfg["param_sets"]) * sum(map(len, seeds.values()))
+    assert not {"ga_evaluate", "tau_sweep_train", "compare_train_ga"} & set(stats)
+    commands = [line for line in out.splitlines() if "gaher train" in line]
+    for name in cfg["param_sets"]:
+        mine = [c for c in commands if f"/{name}/seed" in c]
+        assert mine, name
+        for command in mine:
+            for param, value in PARAM_SETS[name].items():
+                assert f"--{param.replace('_', '-')} {value} " in command, (name, param, command)
+            assert "--no-stop" not in command  # compare.stop: true
+    pick = [c for c in commands if "FetchPickAndPlace-v4" in c]
+    assert pick and all("--epochs 15" in c for c in pick)
 
 
 # ---------------------------------------------------------------- end to end (trains, minutes)

@@ -47,3 +47,15 @@ FOLLOWUP_NOTES: dict[str, str] = {
 def task_family(task: str) -> str:
     """'FetchPush-v4' -> 'FetchPush': the published numbers are keyed by task without version."""
     return task.split("-")[0]
+
+BASELINES_CITATION = (
+    "Plappert et al., \"Multi-Goal Reinforcement Learning: Challenging Robotics Environments and Request "
+    "for Research\", arXiv:1802.09464 (2018), the HER results of OpenAI baselines"
+)
+
+BASELINES_REPORTS: dict[str, str] = {
+    "FetchPush": "19 workers: about 20 epochs (about 1.9M env steps)",
+    "FetchSlide": "19 workers: below 0.9 after 50 epochs",
+}
+"""BASELINES_CITATION, in words: task (without version) -> what baselines' DDPG+HER reaches with 19
+MPI workers (epochs of 50 cycles, so 19 x 5,000 env steps each), shown beside the original set."""

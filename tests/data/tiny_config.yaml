@@ -57,6 +57,9 @@ compare:
   enabled: true
   tasks: []
   seeds: [1]
+  param_sets: [original]
+  stop: false
+  per_task: {}
   train: {}
 resources:
   train: {runtime: 10, mem_mb: 2000}

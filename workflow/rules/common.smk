@@ -10,15 +10,17 @@
 #   ga_assessed_files(experiment, task, ga_seed)   -> [genNNN.assessed.json], generation order
 #   ga_best_file(experiment, task, ga_seed)     -> best.json
 #   compare_tasks()                             -> tasks of the comparison
-#   compare_variants(task)                      -> ["original", "polyak_gamma-ga0", ..., "all-ga0", ...]
+#   compare_seeds(task)                         -> that task's evaluation seeds (compare.per_task or compare.seeds)
+#   compare_variants(task)                      -> ["original", "paper_table1", "polyak_gamma-ga0", ..., "all-ga0", ...]
 #   compare_runs(task)                          -> [run.json], every variant x evaluation seed
 #   compare_run(task, variant, seed)            -> one run.json
 # ALL_TARGETS: the default target's files; ga.smk, train.smk and the analysis rules extend it.
 
 import os
 
-from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS
+from gaher.config import SEARCHED_PARAMS
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
+from gaher.param_sets import PARAM_SETS, param_set
 from gaher.tasks import TASKS
 
 
@@ -36,7 +38,7 @@ GA_SEARCHED = {"polyak_gamma": ["polyak", "gamma"], "all": list(SEARCHED_PARAMS)
 # Output path patterns, relative to R; logs and benchmarks mirror them under R/logs, R/benchmarks.
 GA_REL = "ga/{experiment}/{task}/ga{ga_seed}"
 TAU_SWEEP_REL = "runs/tau_sweep/{task}/polyak{polyak}/seed{seed}"
-COMPARE_ORIGINAL_REL = "runs/compare/{task}/original/seed{seed}"
+COMPARE_SET_REL = "runs/compare/{task}/{param_set}/seed{seed}"
 COMPARE_GA_REL = "runs/compare/{task}/{experiment}-ga{ga_seed}/seed{seed}"
 
 
@@ -63,6 +65,7 @@ WILDCARD_CONSTRAINTS = {
     "gen": r"\d{3}",
     "ind": r"\d{3}",
     "polyak": r"\d\.\d{2}",
+    "param_set": "|".join(PARAM_SETS),
 }
 
 
@@ -106,6 +109,13 @@ for _i, _task in enumerate(config["tau_sweep"]["tasks"]):
     _check_task(f"tau_sweep.tasks[{_i}]", _task)
 for _i, _task in enumerate(config["compare"]["tasks"]):
     _check_task(f"compare.tasks[{_i}]", _task)
+for _task in config["compare"]["per_task"]:
+    _check_task(f"compare.per_task key {_task!r}", _task)
+for _i, _name in enumerate(config["compare"]["param_sets"]):
+    try:
+        param_set(_name)
+    except ValueError as _err:
+        raise WorkflowConfigError(f"config compare.param_sets[{_i}]: {_err}") from None
 for _p in config["tau_sweep"]["polyaks"]:
     # Directory names carry two decimals (the paper's sweep); a third would silently round.
     if abs(round(_p, 2) - _p) > 1e-9:
@@ -142,10 +152,13 @@ for _experiment, _block in GA_EXPERIMENTS.items():
 if config["compare"]["enabled"]:
     for _experiment in GA_RUNS:
         _train_seed = _ga_run_config(_experiment, "FetchReach-v4", 0).get("train_seed", 0)
-        if _train_seed in config["compare"]["seeds"]:
-            raise WorkflowConfigError(
-                f"config compare.seeds and {_train_seed_field(_experiment)} must be disjoint: seed {_train_seed} "
-                "is in both (the comparison must train on seeds the GA never trained on)")
+        _seed_fields = [("compare.seeds", config["compare"]["seeds"])] + [
+            (f"compare.per_task.{t}.seeds", o["seeds"]) for t, o in config["compare"]["per_task"].items() if "seeds" in o]
+        for _field, _seeds in _seed_fields:
+            if _train_seed in _seeds:
+                raise WorkflowConfigError(
+                    f"config {_field} and {_train_seed_field(_experiment)} must be disjoint: seed {_train_seed} "
+                    "is in both (the comparison must train on seeds the GA never trained on)")
 
 
 # ---------------------------------------------------------------- helpers for rules and analysis
@@ -227,11 +240,15 @@ def compare_tasks():
     return tasks
 
 
+def compare_seeds(task):
+    return list(config["compare"]["per_task"].get(task, {}).get("seeds", config["compare"]["seeds"]))
+
+
 def compare_variants(task):
     if task not in compare_tasks():
         return []
-    return ["original"] + [f"{experiment}-ga{seed}" for experiment, runs in GA_RUNS.items()
-                           for run_task, seed in runs if run_task == task]
+    return list(config["compare"]["param_sets"]) + [
+        f"{experiment}-ga{seed}" for experiment, runs in GA_RUNS.items() for run_task, seed in runs if run_task == task]
 
 
 def compare_run(task, variant, seed):
@@ -239,7 +256,7 @@ def compare_run(task, variant, seed):
 
 
 def compare_runs(task):
-    return [compare_run(task, variant, seed) for variant in compare_variants(task) for seed in config["compare"]["seeds"]]
+    return [compare_run(task, variant, seed) for variant in compare_variants(task) for seed in compare_seeds(task)]
 
 
 def train_flags(settings):
@@ -304,16 +321,21 @@ def tau_sweep_threads(wildcards):
     return _train_settings(config["tau_sweep"]["train"])["threads"]
 
 
+def _compare_settings(task):
+    return _train_settings(config["compare"]["train"], config["compare"]["per_task"].get(task, {}).get("train", {}))
+
+
 def compare_flags(wildcards):
-    return train_flags(_train_settings(config["compare"]["train"]))
+    stop = [] if config["compare"]["stop"] else ["--no-stop"]
+    return " ".join([train_flags(_compare_settings(wildcards.task)), *stop])
 
 
 def compare_threads(wildcards):
-    return _train_settings(config["compare"]["train"])["threads"]
+    return _compare_settings(wildcards.task)["threads"]
 
 
-def original_params_flags(wildcards):
-    return train_flags(ORIGINAL_PARAMS)
+def param_set_flags(wildcards):
+    return train_flags(param_set(wildcards.param_set))
 
 
 TRAIN_RUNTIME = config["resources"]["train"]["runtime"]

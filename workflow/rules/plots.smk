@@ -7,6 +7,7 @@ CURVE_FIGURES = {
     "tau_sweep": ("tau_sweep", "plot-tau-sweep"),
     "polyak_gamma": ("compare", "plot-polyak-gamma"),
     "all_params": ("compare", "plot-all-params"),
+    "param_sets": ("compare", "plot-param-sets"),
 }
 # figure -> (the curve summary it reads, its `gaher analysis` command)
 

@@ -1,5 +1,6 @@
-# Plain trainings: the tau sweep (Fig. 1) and the comparison of original vs GA parameters
-# (Fig. 2-4). Both train every epoch (--no-stop) so that the curves are complete.
+# Plain trainings: the tau sweep (Fig. 1) and the comparison of named parameter sets (original,
+# the paper's Table 1) vs GA parameters (Fig. 2-4). The sweep trains every epoch (--no-stop) so
+# that its curves are complete; the comparison too unless compare.stop is true.
 
 ALL_TARGETS.extend(tau_sweep_runs())
 for _task in compare_tasks():
@@ -27,26 +28,26 @@ rule tau_sweep_train:
         "{params.flags} --no-stop --out {params.run_dir:q} > {log:q} 2>&1"
 
 
-rule compare_train_original:
+rule compare_train_param_set:
     output:
-        run=res(COMPARE_ORIGINAL_REL, "run.json"),
-        progress=res(COMPARE_ORIGINAL_REL, "progress.csv"),
+        run=res(COMPARE_SET_REL, "run.json"),
+        progress=res(COMPARE_SET_REL, "progress.csv"),
     params:
         run_dir=run_dir,
         flags=compare_flags,
-        original=original_params_flags,
+        param_set=param_set_flags,
     log:
-        log_of(COMPARE_ORIGINAL_REL),
+        log_of(COMPARE_SET_REL),
     benchmark:
-        bench_of(COMPARE_ORIGINAL_REL)
+        bench_of(COMPARE_SET_REL)
     threads: compare_threads
     resources:
         runtime=TRAIN_RUNTIME,
         mem_mb=TRAIN_MEM_MB,
     shell:
         "rm -rf {params.run_dir:q} && "
-        "gaher train --task {wildcards.task} --seed {wildcards.seed} {params.original} "
-        "{params.flags} --no-stop --out {params.run_dir:q} > {log:q} 2>&1"
+        "gaher train --task {wildcards.task} --seed {wildcards.seed} {params.param_set} "
+        "{params.flags} --out {params.run_dir:q} > {log:q} 2>&1"
 
 
 rule compare_train_ga:
@@ -69,4 +70,4 @@ rule compare_train_ga:
     shell:
         "rm -rf {params.run_dir:q} && "
         "gaher train --task {wildcards.task} --seed {wildcards.seed} --params-from {input.best:q} "
-        "{params.flags} --no-stop --out {params.run_dir:q} > {log:q} 2>&1"
+        "{params.flags} --out {params.run_dir:q} > {log:q} 2>&1"

@@ -170,8 +170,9 @@ properties:
         description: "overrides of the shared `ga` block for this experiment ({} = none)"
   compare:
     description: >-
-      Per task, the original parameters and each GA run's best parameters, each trained over
-      the evaluation seeds for full epochs (--no-stop).
+      Per task, named parameter sets (the original parameters, the paper's Table 1) and each GA
+      run's best parameters, each trained over the evaluation seeds; full epochs (--no-stop)
+      unless `stop` is true.
     type: object
     default: {}
     additionalProperties: false
@@ -179,6 +180,26 @@ properties:
       enabled: {type: boolean, default: true, description: "run this experiment"}
       tasks: {type: array, items: {$ref: "#/$defs/task"}, uniqueItems: true, default: [], description: "tasks to compare; [] = every task of an enabled GA experiment"}
       seeds: {$ref: "#/$defs/seeds", minItems: 1, default: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109], description: "evaluation seeds (the paper: 10); disjoint from the GA's train_seed"}
+      param_sets:
+        type: array
+        items: {type: string}
+        minItems: 1
+        uniqueItems: true
+        default: [original]
+        description: >-
+          named parameter sets trained beside the GA-found ones (gaher.param_sets.PARAM_SETS):
+          original (baselines' values) and paper_table1 (the GA-found column of the paper's Table 1)
+      stop: {type: boolean, default: false, description: "end each comparison run at the first epoch whose test success reaches stop_at (saves compute; its curve ends there)"}
+      per_task:
+        type: object
+        default: {}
+        description: "task -> {seeds, train}: evaluation seeds and training options of that task's comparison runs; left-out fields inherit the block's"
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            seeds: {$ref: "#/$defs/seeds", minItems: 1, description: "evaluation seeds of this task"}
+            train: {$ref: "#/$defs/train_override", description: "training options of this task; left-out fields inherit compare.train"}
       train: {$ref: "#/$defs/train_override", default: {}, description: "training options of the comparison; left-out fields inherit `train`"}
   resources:
     description: Snakemake resources of each kind of job (runtime in minutes).

@@ -107,7 +107,7 @@ def _plot(args: argparse.Namespace) -> int:
         plots.save_figure(plots.plot_ga_progress(table, args.scale_note), args.out)
         return 0
     draw = {"plot-tau-sweep": plots.plot_tau_sweep, "plot-polyak-gamma": plots.plot_polyak_gamma,
-            "plot-all-params": plots.plot_all_params}[args.command]
+            "plot-all-params": plots.plot_all_params, "plot-param-sets": plots.plot_param_sets}[args.command]
     for axis, outs in (("epochs", args.out), ("env_steps", args.env_steps_out)):
         if outs:
             plots.save_figure(draw(table, axis, args.scale_note), outs)
@@ -170,6 +170,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, table, text in (("plot-tau-sweep", "summary", "Figure 1: success per polyak value"),
                               ("plot-polyak-gamma", "summary", "Figures 2-3: GA over polyak and gamma"),
                               ("plot-all-params", "summary", "Figure 4: GA over all six parameters"),
+                              ("plot-param-sets", "summary", "every compare method per task: named sets and GA"),
                               ("plot-ga-progress", "progress", "fitness per generation of each GA run")):
         p = sub.add_parser(name, help=text)
         p.add_argument(f"--{table}", dest="table", required=True, type=Path, help=f"{table} CSV")

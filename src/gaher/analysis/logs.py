@@ -20,14 +20,13 @@ import pandas as pd
 from gaher.analysis.metrics import to_threshold
 from gaher.config import SEARCHED_PARAMS
 from gaher.ga.population import GAError, check_file
+from gaher.param_sets import PARAM_SETS
 
 TAU_SWEEP = "tau_sweep"
 COMPARE = "compare"
 FAMILIES: tuple[str, ...] = (TAU_SWEEP, COMPARE)
 """Run families: runs/tau_sweep/{task}/polyak{p}/seed{s}/ and runs/compare/{task}/{variant}/seed{s}/."""
 
-ORIGINAL = "original"
-"""The compare variant trained with baselines' parameters; GA variants are '{experiment}-ga{seed}'."""
 
 RUN_COLUMNS: tuple[str, ...] = (
     "family", "task", "variant", "method", "ga_seed", "seed", "status", "epochs_to_threshold",
@@ -83,12 +82,13 @@ def read_json(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 
 def parse_variant(variant: str) -> tuple[str, int | None]:
-    """'original' -> ('original', None); 'polyak_gamma-ga3' -> ('polyak_gamma', 3)."""
-    if variant == ORIGINAL:
-        return ORIGINAL, None
+    """A named parameter set -> (its name, None), e.g. 'original'; 'polyak_gamma-ga3' -> ('polyak_gamma', 3)."""
+    if variant in PARAM_SETS:
+        return variant, None
     match = _VARIANT.fullmatch(variant)
     if match is None:
-        raise LogError(f"compare variant {variant!r} is neither {ORIGINAL!r} nor '<experiment>-ga<seed>'")
+        raise LogError(f"compare variant {variant!r} is neither a parameter set ({', '.join(PARAM_SETS)}) "
+                       "nor '<experiment>-ga<seed>'")
     return match["experiment"], int(match["ga_seed"])
 
 

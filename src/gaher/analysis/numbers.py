@@ -11,8 +11,8 @@ from collections.abc import Iterable
 
 import pandas as pd
 
-from gaher.analysis.logs import ORIGINAL
 from gaher.analysis.tables import fmt_interval, fmt_number, tex_escape
+from gaher.param_sets import ORIGINAL
 from gaher.published import FOLLOWUP_CITATION, FOLLOWUP_EPOCHS, PAPER_CITATION, task_family
 
 EXPERIMENTS: tuple[str, ...] = ("polyak_gamma", "all")

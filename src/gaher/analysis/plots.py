@@ -18,10 +18,10 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from gaher.analysis.logs import ORIGINAL
 from gaher.analysis.numbers import count_text
 from gaher.analysis.tables import METHOD_LABELS, fmt_number
 from gaher.io import write_bytes_atomic
+from gaher.param_sets import ORIGINAL, PARAM_SETS
 
 AXES: dict[str, str] = {"epochs": "epoch", "env_steps": "env_steps"}
 """Figure x axis -> summary column: epochs as in the paper, env steps to compare across setups."""
@@ -174,6 +174,40 @@ def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experimen
         ax.set_axis_off()
     used = summary[summary["task"].isin(tasks) & summary["method"].isin([experiment, ORIGINAL])]
     _curves_title(fig, used, title, scale_note, axis, "parameter set (GA-found: all GA runs of a task pooled)")
+    return fig
+
+
+def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure:
+    """Beyond the paper: one panel per compared task, one line per compare method (each named
+    parameter set, each GA experiment with its runs pooled).
+
+    A mean is drawn only over the epochs that every seed of the method logged: with compare.stop a
+    run ends at the threshold, and a mean over the runs still training would be a biased one.
+    A method with one seed is drawn as that run (its interval is a line).
+    """
+    title = "Parameter sets compared"
+    pooled = summary[summary["level"] == "method"]
+    tasks = sorted(pooled["task"].unique())
+    if not tasks:
+        return _empty(title, scale_note)
+    n_cols = min(len(tasks), 3)
+    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols)
+    flat = [ax for row in axes for ax in row]
+    order = [*PARAM_SETS, *(m for m in METHOD_LABELS if m not in PARAM_SETS)]
+    for ax, task in zip(flat, tasks, strict=False):
+        frame = pooled[pooled["task"] == task]
+        methods = sorted(frame["method"].unique(), key=lambda m: order.index(m) if m in order else len(order))
+        for i, method in enumerate(methods):
+            curve = frame[frame["method"] == method]
+            seeds = int(curve["n"].max())
+            complete = curve[curve["n"] == seeds]
+            label = f"{METHOD_LABELS.get(method, method)} ({seeds} seed{'s' if seeds != 1 else ''})"
+            style = _ORIGINAL_STYLE if method == ORIGINAL else {"color": f"C{i % 10}"}
+            _curve(ax, complete, axis, label, **style)
+        _style_axes(ax, axis, task, _threshold(summary))
+    for ax in flat[len(tasks):]:
+        ax.set_axis_off()
+    _curves_title(fig, summary, title, scale_note, axis, "parameter set (a mean only where every seed ran)")
     return fig
 
 

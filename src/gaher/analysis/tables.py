@@ -12,18 +12,20 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from gaher.analysis.logs import ORIGINAL, with_int_columns
+from gaher.analysis.logs import with_int_columns
 from gaher.analysis.metrics import reached
 from gaher.analysis.statistics import bootstrap_mean_ci, rng_for
 from gaher.io import write_text_atomic
-from gaher.published import FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
+from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
+from gaher.published import BASELINES_REPORTS, FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
 
 METHOD_LABELS: dict[str, str] = {
     ORIGINAL: "original (baselines)",
+    PAPER_TABLE1_SET: "paper's Table 1 (GA-found)",
     "polyak_gamma": "GA over polyak, gamma",
     "all": "GA over all six",
 }
-"""How the tables name a compare method (the experiments of the paper's Figures 2-4)."""
+"""How the tables name a compare method: the named parameter sets, the GA experiments of Figures 2-4."""
 
 PARAM_LABELS: dict[str, tuple[str, str]] = {
     "gamma": ("gamma", r"$\gamma$"),
@@ -43,9 +45,9 @@ PARAMS_DISPLAY_COLUMNS = ["GA experiment", "Task", "Parameter", "Original", "GA 
                           "GA runs: median [min, max]", "GA runs", "Paper original", "Paper GA"]
 EPOCHS_COLUMNS = ["task", "level", "group", "method", "ga_runs", "runs", "reached", "epochs_mean", "epochs_low",
                   "epochs_high", "env_steps_mean", "env_steps_low", "env_steps_high", "max_epochs", "stop_at",
-                  "followup_epochs", "followup_note"]
+                  "followup_epochs", "followup_note", "baselines_report"]
 EPOCHS_DISPLAY_COLUMNS = ["Task", "Parameters", "Reached", "Epochs to threshold", "Env steps to threshold",
-                          "Follow-up (epochs)"]
+                          "Follow-up (epochs)", "baselines (Plappert et al. 2018)"]
 
 
 def read_table(path: str | os.PathLike[str]) -> pd.DataFrame:
@@ -110,8 +112,12 @@ def params_table(best: pd.DataFrame, runs: pd.DataFrame) -> pd.DataFrame:
 def params_display(long: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
     """Table 1 for reading: per experiment, task and searched parameter, the best GA run's value
     (highest fitness, ties to the lowest GA seed), the median and range over GA runs, the paper's."""
+    if long.empty:
+        # A config without GA runs (e.g. config/hard_tasks.yaml): a table that says so, not a crash.
+        return pd.DataFrame([{c: ("no GA run in this config" if c == PARAMS_DISPLAY_COLUMNS[0] else _NA)
+                              for c in PARAMS_DISPLAY_COLUMNS}], columns=PARAMS_DISPLAY_COLUMNS)
     rows = []
-    for (experiment, task), frame in long[long["searched"]].groupby(["experiment", "task"], sort=True):
+    for (experiment, task), frame in long[long["searched"].astype(bool)].groupby(["experiment", "task"], sort=True):
         best_seed = frame.sort_values(["fitness", "ga_seed"], ascending=[False, True])["ga_seed"].iloc[0]
         for name in PARAM_LABELS:
             values = frame[frame["parameter"] == name]
@@ -139,7 +145,9 @@ def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFr
         for column, what in (("epochs_to_threshold", "epochs"), ("env_steps_to_threshold", "env_steps"))
     )
     followup = FOLLOWUP_EPOCHS.get(task_family(task))
-    followup_value = {ORIGINAL: followup[0], "all": followup[1]}.get(method) if followup else None
+    # The follow-up's GA-tuned mean stands beside both GA-found sets: ours and the paper's Table 1.
+    followup_value = {ORIGINAL: followup[0], "all": followup[1], PAPER_TABLE1_SET: followup[1]}.get(method) \
+        if followup else None
     return {
         "task": task, "level": level, "group": group, "method": method,
         "ga_runs": int(frame["ga_seed"].nunique()), "runs": len(frame), "reached": epochs.n,
@@ -148,6 +156,7 @@ def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFr
         "max_epochs": int(frame["max_epochs"].max()), "stop_at": _unique_value(frame["stop_at"], "stop_at"),
         "followup_epochs": followup_value,
         "followup_note": FOLLOWUP_NOTES.get(task_family(task), "") if followup_value is not None else "",
+        "baselines_report": BASELINES_REPORTS.get(task_family(task), "") if method == ORIGINAL else "",
     }
 
 
@@ -186,6 +195,8 @@ def epochs_display(table: pd.DataFrame) -> pd.DataFrame:
                                        f"{fmt_steps(rec.env_steps_mean)} [{fmt_steps(rec.env_steps_low)}, "
                                        f"{fmt_steps(rec.env_steps_high)}]"),
             "Follow-up (epochs)": fmt_number(rec.followup_epochs, 1),
+            "baselines (Plappert et al. 2018)": rec.baselines_report if isinstance(rec.baselines_report, str)
+            and rec.baselines_report else _NA,
         })
     return pd.DataFrame(rows, columns=EPOCHS_DISPLAY_COLUMNS)
 

@@ -19,6 +19,7 @@ from typing import Any
 from gaher.config import ORIGINAL_PARAMS
 from gaher.ga.synthetic import run_synthetic
 from gaher.io import write_json_atomic, write_text_atomic
+from gaher.param_sets import PARAM_SETS
 
 REPO = Path(__file__).resolve().parents[3]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
@@ -108,6 +109,8 @@ def write_fake_tree(paths: dict[str, Any], epochs: int = 8) -> None:
         best[f"{experiment}-ga{ga_seed}", task] = record["params"]
     for task, run_json in paths["compare"]:
         _, variant, seed = _parts(run_json)
-        params = ORIGINAL_PARAMS if variant == "original" else best[variant, task]
-        speed = 0.15 if variant == "original" else 0.3 + 0.1 * int(variant.rsplit("-ga", 1)[1]) + 0.05 * (seed % 3)
+        if variant in PARAM_SETS:
+            params, speed = PARAM_SETS[variant], 0.15 + 0.05 * list(PARAM_SETS).index(variant)
+        else:
+            params, speed = best[variant, task], 0.3 + 0.1 * int(variant.rsplit("-ga", 1)[1]) + 0.05 * (seed % 3)
         write_run(Path(run_json).parent, task, seed, dict(params), speed, epochs, stop_at)
