@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import pytest
@@ -162,3 +163,16 @@ def test_evaluations_in_generation():
     assert evaluations_in_generation({**steady, "pairs": 3}, 1) == 6
     with pytest.raises(ValueError, match=r"generation = 30 must be an integer in \[0, 30\)"):
         evaluations_in_generation({}, 30)
+
+
+def test_a_hand_edited_generation_file_is_refused():
+    pop = initial_population({"population_size": 3, "searched": ["gamma", "polyak"], "seed": 5})
+    assert check_file(pop, "population", "gen000.json") is pop
+    edited = copy.deepcopy(pop)
+    edited["individuals"][1]["params"]["gamma"] = 0.5  # new params, bits and cache key left alone
+    with pytest.raises(GAError, match=r"gen000.json: individual g000-i01: params .* bits decode to"):
+        check_file(edited, "population", "gen000.json")
+    rekeyed = copy.deepcopy(pop)
+    rekeyed["individuals"][2]["key"] = "polyak=0.500,gamma=0.500|seed=0"
+    with pytest.raises(GAError, match="individual g000-i02: cache key"):
+        check_file(rekeyed, "population", "gen000.json")

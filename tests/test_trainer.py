@@ -131,3 +131,16 @@ def test_success_rate_is_exact_so_thresholds_are_met(k, n, threshold):
     rate = success_rate(flags)
     assert rate == k / n
     assert rate >= threshold
+
+
+def test_an_unwritable_out_is_refused_before_any_training(tmp_path):
+    # A file where the run directory should be: no directory can be made there, whoever runs the test.
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    out = blocker / "run"
+    done = subprocess.run([sys.executable, "-m", "gaher", "train", "--out", str(out), "--epochs", "1"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2, done.stderr
+    assert f"--out: cannot write the run directory {out}" in done.stderr
+    assert "run.json" not in done.stderr  # no pointer to a file that cannot exist
+    assert "epoch 1" not in done.stderr  # nothing trained

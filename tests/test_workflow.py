@@ -146,6 +146,9 @@ def test_dry_run_of_the_paper_config(tmp_path):
          "compare.param_sets[1]: unknown parameter set 'paper_table2'"),
         ({"compare": {"per_task": {"FetchFly-v9": {"seeds": [7]}}}}, "compare.per_task key 'FetchFly-v9'"),
         ({"compare": {"per_task": {"FetchReach-v4": {"seeds": [0]}}}}, "compare.per_task.FetchReach-v4.seeds"),
+        ({"train": {"epochs": 2.0}}, "config train.epochs = 2.0 must be an integer (write 2, not 2.0)"),
+        ({"train": {"hidden": [32.0, 32]}}, "config train.hidden[0] = 32.0 must be an integer"),
+        ({"compre": {"seeds": [1]}}, "config: unknown top-level key 'compre' (did you mean 'compare'?)"),
     ],
 )
 def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, change, named):
@@ -159,6 +162,7 @@ def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, ch
     assert not (wf / "results").exists(), "a job ran although the config is invalid"
     if named == "compare.seeds":
         assert "ga.train_seed" in result.stderr
+    assert "$schema" not in result.stdout + result.stderr, "the error is one line, not a dump of the schema"
 
 
 def test_named_parameter_sets_expand_per_task_with_their_own_seeds_and_values(tmp_path):

@@ -83,23 +83,48 @@ def train_main(argv: list[str]) -> int:
     except ConfigError as err:
         print(f"gaher train: error: {err}", file=sys.stderr)
         return 2
-    from gaher.trainer import train
+    from gaher.trainer import OutputError, train
 
     def log(message: str) -> None:
         print(message, file=sys.stderr, flush=True)
 
     try:
         record = train(cfg, args.out, log=log)
+    except OutputError as err:
+        print(f"gaher train: error: --out: {err}", file=sys.stderr)
+        return 2
     except Exception as err:
-        print(f"gaher train: error: {err} (details in {args.out / 'run.json'})", file=sys.stderr)
+        details = f" (details in {args.out / 'run.json'})" if (args.out / "run.json").exists() else ""
+        print(f"gaher train: error: {err}{details}", file=sys.stderr)
         return 1
     log(f"status {record['status']}  epochs_to_threshold {record['epochs_to_threshold']}  -> {args.out}")
     return 0
 
 
+def config_main(argv: list[str]) -> int:
+    """``gaher config FILE...``: the workflow config files merged over config/config.yaml, checked."""
+    from gaher.workflow_config import ConfigFileError, check_config, merged
+
+    parser = argparse.ArgumentParser(prog="gaher config", description="Check workflow config files the way "
+                                     "`snakemake --configfile FILE...` reads them; one line per problem.")
+    parser.add_argument("files", nargs="+", type=Path, help="config files, merged in order")
+    parser.add_argument("--base", type=Path, default=Path("config/config.yaml"),
+                        help="the Snakefile's configfile, merged first")
+    parser.add_argument("--schema", type=Path, default=Path("workflow/schemas/config.schema.yaml"))
+    args = parser.parse_args(argv)
+    try:
+        check_config(merged([args.base, *args.files]), args.schema)
+    except ConfigFileError as err:
+        print(f"gaher config: error: {err}", file=sys.stderr)
+        return 2
+    print(f"gaher config: {', '.join(map(str, args.files))}: valid", file=sys.stderr)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    commands = {"train": "one training run", "ga": "genetic algorithm steps", "analysis": "tables and figures"}
+    commands = {"train": "one training run", "ga": "genetic algorithm steps", "analysis": "tables and figures",
+                "config": "check workflow config files"}
     if not argv or argv[0] not in commands:
         usage = "\n".join(f"  gaher {name:<9} {text}" for name, text in commands.items())
         print(f"usage: gaher COMMAND ...\n{usage}", file=sys.stderr)
@@ -107,6 +132,8 @@ def main(argv: list[str] | None = None) -> int:
     command, rest = argv[0], argv[1:]
     if command == "train":
         return train_main(rest)
+    if command == "config":
+        return config_main(rest)
     if command == "ga":
         from gaher.ga.cli import main as ga_main
 

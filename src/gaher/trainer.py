@@ -15,6 +15,7 @@ import io
 import math
 import subprocess
 import sys
+import tempfile
 import time
 import traceback
 from pathlib import Path
@@ -40,7 +41,21 @@ WALL_CLOCK_COLUMNS = ("wall_s",)
 
 
 class Diverged(RuntimeError):
-    """A loss, Q value or parameter became NaN or infinite."""
+    """A loss or the test Q value became NaN or infinite."""
+
+
+class OutputError(OSError):
+    """The run directory cannot be created or written; nothing was trained."""
+
+
+def check_writable(out_dir: Path) -> None:
+    """Create ``out_dir`` and write a probe file in it, so that a bad --out fails before any training."""
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=out_dir, prefix=".write-probe-"):
+            pass
+    except OSError as err:
+        raise OutputError(f"cannot write the run directory {out_dir}: {err.strerror or err}") from None
 
 
 def versions() -> dict[str, str]:
@@ -182,7 +197,7 @@ class Trainer:
 def train(cfg: TrainConfig, out_dir: Path, log=print) -> dict[str, Any]:
     """Run training, writing progress.csv each epoch and run.json at the end; returns run.json's record."""
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    check_writable(out_dir)
     torch.set_num_threads(cfg.threads)
     record: dict[str, Any] = {
         "config": cfg.to_dict(), "stop_at": cfg.stop_at, "status": "ok", "message": "",

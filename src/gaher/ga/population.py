@@ -115,11 +115,25 @@ def initial_population(config: dict[str, Any]) -> dict[str, Any]:
 
 
 def check_file(data: Any, kind: str, what: str) -> dict[str, Any]:
-    """Refuse a file that is not a GA file of ``kind`` ('population' or 'assessed')."""
+    """Refuse a file that is not a GA file of ``kind`` ('population' or 'assessed'), or one whose
+    individuals' params or cache keys do not follow from their bits (a hand-edited file)."""
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise GAError(f"{what} is not a GA file (format {FORMAT!r} expected)")
     if data.get("kind") != kind:
         raise GAError(f"{what} has kind {data.get('kind')!r}; this step needs kind {kind!r}")
+    config = data.get("config")
+    try:
+        encoding = Encoding.from_config(config)
+        for ind in data["individuals"]:
+            params = all_params(encoding, genome_from_str(ind["bits"]), config["fixed"])
+            if params != ind["params"]:
+                raise GAError(f"{what}: individual {ind['id']}: params {ind['params']} are not what its bits "
+                              f"decode to ({params}); a generation file must not be edited by hand")
+            key = cache_key(params, config["searched"], config["train_seed"])
+            if key != ind["key"]:
+                raise GAError(f"{what}: individual {ind['id']}: cache key {ind['key']!r} should be {key!r}")
+    except (KeyError, TypeError, ValueError) as err:
+        raise GAError(f"{what}: malformed GA file ({type(err).__name__}: {err})") from None
     return data
 
 
