@@ -57,7 +57,7 @@ TASKS = ("FetchReach-v4", "FetchPush-v4")
 OURS = ("ours-fp32", "ours-bf16", "ours-fp32-stockobs")
 VARIANTS = (*OURS, "sb3")
 
-# baselines HER's settings (REFERENCE.md section 4), shared by both implementations.
+# baselines HER's settings (Plappert et al. 2018; baselines/her/experiment/config.py), shared by both implementations.
 N_CYCLES = 50
 EPISODES_PER_CYCLE = 2
 HORIZON = 50

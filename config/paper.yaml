@@ -1,6 +1,6 @@
 # The paper's scale (Sehgal et al., IRC 2019): population 30, 30 generations, 4 workers,
 # 50 epochs, threshold 0.85, 10 evaluation seeds, the paper's tasks. Weeks of CPU time: run it on
-# a cluster, `snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml`
+# a cluster, `snakemake --workflow-profile profiles/slurm --configfile config/paper.yaml`
 # (docs/workflow.md). Every key of config/config.yaml is restated here, because --configfile
 # merges into it key by key.
 

@@ -7,7 +7,8 @@ import re
 import shutil
 import subprocess
 
-from data.analysis.fake_logs import REPO, SNAKEMAKE, workflow_paths, write_fake_tree
+from data.analysis.fake_logs import SNAKEMAKE, workflow_paths, write_fake_tree
+from data.workflow_copy import copy_workflow
 
 ANALYSIS_RULES = {"aggregate_runs", "aggregate_ga", "summarise_curves", "table_params", "table_epochs",
                   "plot_curves", "plot_ga_progress", "paper_numbers", "paper_pdf", "all"}
@@ -19,9 +20,8 @@ TABLES = [f"tables/{name}.{ext}" for name in ("table_params", "table_epochs") fo
 LATEX = shutil.which("latexmk") is not None and shutil.which("pdflatex") is not None
 
 
-def snakemake(*args: str) -> str:
-    proc = subprocess.run([SNAKEMAKE, "-s", str(REPO / "workflow/Snakefile"), "-d", str(REPO), "--cores", "2", *args],
-                          capture_output=True, text=True, timeout=240)
+def snakemake(cwd, *args: str) -> str:
+    proc = subprocess.run([SNAKEMAKE, "--cores", "2", *args], cwd=cwd, capture_output=True, text=True, timeout=240)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return proc.stdout + proc.stderr
 
@@ -33,17 +33,19 @@ def job_counts(output: str) -> dict[str, int]:
 
 
 def test_reference_config_regenerates_everything_from_raw_logs(tmp_path):
-    results = tmp_path / "results"
+    wf = copy_workflow(tmp_path / "wf")
+    # A space in the results directory: every analysis command must quote its paths.
+    results = tmp_path / "reference results"
     override = tmp_path / "fake.yaml"
     override.write_text(f"results_dir: {results}\nanalysis: {{bootstrap_resamples: 200}}\n")
-    reference = REPO / "config/reference.yaml"
-    write_fake_tree(workflow_paths([REPO / "config/config.yaml", reference, override], tmp_path))
+    reference = wf / "config/reference.yaml"
+    write_fake_tree(workflow_paths([wf / "config/config.yaml", reference, override], tmp_path, wf))
 
-    planned = job_counts(snakemake("-n", "--configfile", str(reference), str(override)))
+    planned = job_counts(snakemake(wf, "-n", "--configfile", str(reference), str(override)))
     assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
     assert ("paper_pdf" in planned) == LATEX
 
-    snakemake("--configfile", str(reference), str(override))
+    snakemake(wf, "--configfile", str(reference), str(override))
     for rel in [*FIGURES, *TABLES, "paper/numbers.tex"]:
         assert (results / rel).stat().st_size > 0, rel
     for rel in FIGURES:
@@ -56,5 +58,5 @@ def test_reference_config_regenerates_everything_from_raw_logs(tmp_path):
     assert "paper's Table 1 (GA-found)" in epochs
 
     report = tmp_path / "report.html"
-    snakemake("--configfile", str(reference), str(override), "--report", str(report))
+    snakemake(wf, "--configfile", str(reference), str(override), "--report", str(report))
     assert report.stat().st_size > 0

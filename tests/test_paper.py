@@ -12,6 +12,7 @@ import subprocess
 
 import pandas as pd
 from data.analysis.fake_logs import REPO, SNAKEMAKE
+from data.workflow_copy import copy_workflow
 
 from gaher.analysis import logs, tables
 from gaher.analysis.numbers import numbers_tex, report_numbers
@@ -42,10 +43,10 @@ def test_report_includes_only_outputs_of_the_analysis_rules(tmp_path):
     results = tmp_path / "results"
     override = tmp_path / "override.yaml"
     override.write_text(f"results_dir: {results}\n")
+    wf = copy_workflow(tmp_path / "wf")
     proc = subprocess.run(
-        [SNAKEMAKE, "-s", str(REPO / "workflow/Snakefile"), "-d", str(REPO), "--summary",
-         str(results / "paper/report.pdf"), "--configfile", str(override)],
-        capture_output=True, text=True, timeout=120)
+        [SNAKEMAKE, "--summary", str(results / "paper/report.pdf"), "--configfile", str(override)],
+        cwd=wf, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr[-3000:]
     rows = [line.split("\t") for line in proc.stdout.splitlines() if line.startswith(str(results))]
     rule_of = {row[0]: row[2] for row in rows}

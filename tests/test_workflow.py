@@ -19,22 +19,11 @@ from pathlib import Path
 
 import pytest
 import yaml
+from data.workflow_copy import REPO, TINY, copy_workflow
 
-REPO = Path(__file__).resolve().parents[1]
-TINY = REPO / "tests" / "data" / "tiny_config.yaml"
 BIN = Path(sys.executable).parent
 SNAKEMAKE = str(BIN / "snakemake") if (BIN / "snakemake").exists() else (shutil.which("snakemake") or "snakemake")
 TRAINING_RULES = {"ga_evaluate", "tau_sweep_train", "compare_train_param_set", "compare_train_ga"}
-
-
-def _copy_workflow(dst: Path) -> Path:
-    ignore = shutil.ignore_patterns("__pycache__", ".snakemake", "results")
-    for name in ("workflow", "config", "paper"):
-        if (REPO / name).exists():
-            shutil.copytree(REPO / name, dst / name, ignore=ignore)
-    (dst / "tests" / "data").mkdir(parents=True)
-    shutil.copy(TINY, dst / "tests" / "data" / TINY.name)
-    return dst
 
 
 def _env() -> dict[str, str]:
@@ -90,11 +79,11 @@ def test_other_configs_restate_every_key_of_the_default(other):
 
 
 def test_dry_run_lists_every_job_of_the_default_config(tmp_path):
-    wf = _copy_workflow(tmp_path)
+    wf = copy_workflow(tmp_path)
     result = _snakemake(wf, "-n", "--cores", "2")
     assert result.returncode == 0, result.stderr[-3000:]
     out = result.stdout + result.stderr
-    assert "workflow specific profile workflow/profiles/default" in out
+    assert "workflow specific profile profiles/default" in out
     cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     ga, runs = cfg["ga"], {}
     for block in ("ga_polyak_gamma", "ga_all"):
@@ -111,10 +100,40 @@ def test_dry_run_lists_every_job_of_the_default_config(tmp_path):
     assert stats["compare_train_ga"] == n_ga * len(cfg["compare"]["seeds"])
 
 
+def test_list_rules_from_the_root_lists_every_rule_of_every_rule_file(tmp_path):
+    # A renamed or unincluded .smk file must show here, not as a workflow that silently lacks figures.
+    wf = copy_workflow(tmp_path)
+    result = _snakemake(wf, "--list-rules")
+    assert result.returncode == 0, result.stderr[-3000:]
+    listed = set(result.stdout.split())
+    defined = {m for smk in (REPO / "workflow" / "rules").glob("*.smk")
+               for m in re.findall(r"^rule (\w+):", smk.read_text(), re.M)}
+    assert len(defined) >= 17
+    assert defined | {"all"} <= listed, sorted(defined - listed)
+
+
+def test_a_missing_rule_file_is_an_error(tmp_path):
+    wf = copy_workflow(tmp_path)
+    (wf / "workflow" / "rules" / "plots.smk").rename(wf / "workflow" / "rules" / "figures.smk")
+    result = _snakemake(wf, "--list-rules")
+    assert result.returncode != 0
+    assert "plots.smk" in result.stdout + result.stderr
+
+
+def test_lint_finds_nothing_but_the_documented_conda_notice(tmp_path):
+    # docs/workflow.md: every rule runs in the environment gaher is installed in, so the one lint
+    # left is Snakemake's request for a per-rule conda environment or container.
+    wf = copy_workflow(tmp_path)
+    result = _snakemake(wf, "--lint")
+    lints = re.findall(r"^\s+\* (.+?):?$", result.stdout + result.stderr, re.M)
+    assert lints, "snakemake --lint printed nothing: the check would not see a new lint"
+    assert set(lints) == {"Specify a conda environment or container for each rule."}, sorted(set(lints))
+
+
 def test_the_paper_config_is_valid(tmp_path):
     # Parsing alone runs every check (schema, tasks, seeds, each GA run's config); the full
     # DAG of 16,603 jobs takes a minute, see the slow test below.
-    wf = _copy_workflow(tmp_path)
+    wf = copy_workflow(tmp_path)
     result = _snakemake(wf, "--list-rules", "--configfile", "config/paper.yaml")
     assert result.returncode == 0, result.stderr[-3000:]
     assert "ga_evaluate" in result.stdout
@@ -122,7 +141,7 @@ def test_the_paper_config_is_valid(tmp_path):
 
 @pytest.mark.slow
 def test_dry_run_of_the_paper_config(tmp_path):
-    wf = _copy_workflow(tmp_path)
+    wf = copy_workflow(tmp_path)
     result = _snakemake(wf, "-n", "--cores", "2", "--configfile", "config/paper.yaml", "--quiet", "rules")
     assert result.returncode == 0, result.stderr[-3000:]
     stats = _job_stats(result.stdout + result.stderr)
@@ -152,7 +171,7 @@ def test_dry_run_of_the_paper_config(tmp_path):
     ],
 )
 def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, change, named):
-    wf = _copy_workflow(tmp_path)
+    wf = copy_workflow(tmp_path)
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(change))
     # `--configfile` takes several files, merged in order: the bad change comes last.
@@ -170,7 +189,7 @@ def test_named_parameter_sets_expand_per_task_with_their_own_seeds_and_values(tm
     its command line (taken from gaher.param_sets, hence from the paper's Table 1)."""
     from gaher.param_sets import PARAM_SETS
 
-    wf = _copy_workflow(tmp_path)
+    wf = copy_workflow(tmp_path)
     result = _snakemake(wf, "-n", "-p", "--cores", "2", "--configfile", "config/hard_tasks.yaml")
     assert result.returncode == 0, result.stderr[-3000:]
     out = result.stdout + result.stderr
@@ -221,7 +240,7 @@ def _check_ga_run(results: Path, experiment: str, task: str, ga_seed: int, gener
 
 
 def test_tiny_config_end_to_end(tmp_path):
-    wf = _copy_workflow(tmp_path)
+    wf = copy_workflow(tmp_path)
     start = time.monotonic()
     result = _snakemake(wf, "--cores", "2", "--configfile", "tests/data/tiny_config.yaml")
     elapsed = time.monotonic() - start
@@ -265,6 +284,16 @@ def test_tiny_config_end_to_end(tmp_path):
     assert raw.returncode == 0, (raw.stdout + raw.stderr)[-3000:]
     rules = set(_job_stats(raw.stdout + raw.stderr))
     assert rules and not rules & (TRAINING_RULES | {"ga_config", "ga_init", "ga_assess", "ga_breed", "ga_best"})
+    # A deleted raw log or intermediate table is seen by the next run (it is part of the default
+    # target), which rebuilds it and what follows from it instead of reporting nothing to do.
+    (results / "ga" / "all" / "FetchReach-v4" / "ga0" / "runs" / "gen001" / "ind000" / "run.json").unlink()
+    (compare_dir / "original" / "seed1" / "run.json").unlink()
+    (results / "tables" / "runs_compare.csv").unlink()
+    rerun = _snakemake(wf, "-n", "--cores", "2", "--configfile", "tests/data/tiny_config.yaml")
+    assert rerun.returncode == 0, (rerun.stdout + rerun.stderr)[-3000:]
+    planned = _job_stats(rerun.stdout + rerun.stderr)
+    assert planned.get("ga_evaluate", 0) >= 1 and planned.get("compare_train_param_set") == 1, planned
+    assert planned.get("aggregate_runs", 0) >= 1 and planned.get("table_epochs") == 1, planned
     print(f"tiny workflow: {elapsed:.0f} s")
 
 
@@ -345,7 +374,7 @@ def _wait(predicate, timeout: float, what: str, proc: subprocess.Popen | None = 
 
 
 def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
-    wf = _copy_workflow(tmp_path)
+    wf = copy_workflow(tmp_path)
     cfg = _tiny()
     results = cfg["results_dir"]
     # One GA run is enough to interrupt in the middle of a generation.

@@ -2,44 +2,6 @@
 # (run.json + progress.csv of each run, the GA population files); the table, plot and paper rules
 # read their CSVs, so restyling a figure re-aggregates and retrains nothing.
 
-from pathlib import Path
-
-ANALYSIS = config["analysis"]
-RUN_FAMILIES = ("tau_sweep", "compare")
-
-
-def analysis_log(rel):
-    return log_of(f"analysis/{rel}")
-
-
-def analysis_bench(rel):
-    return bench_of(f"analysis/{rel}")
-
-
-def family_run_files(wildcards):
-    """run.json of every run of the family: the sweep's, or every compare variant x seed."""
-    if wildcards.family == "tau_sweep":
-        return tau_sweep_runs()
-    return [path for task in compare_tasks() for path in compare_runs(task)]
-
-
-def family_progress_files(wildcards):
-    """progress.csv beside each run.json: read too, so a changed curve re-aggregates."""
-    return [str(Path(path).with_name("progress.csv")) for path in family_run_files(wildcards)]
-
-
-def ga_runs_all():
-    return [(experiment, task, seed) for experiment in GA_EXPERIMENTS for task, seed in ga_runs(experiment)]
-
-
-def all_ga_assessed(wildcards):
-    return [path for run in ga_runs_all() for path in ga_assessed_files(*run)]
-
-
-def all_ga_best(wildcards):
-    return [ga_best_file(*run) for run in ga_runs_all()]
-
-
 rule aggregate_runs:
     input:
         runs=family_run_files,
@@ -55,8 +17,8 @@ rule aggregate_runs:
         family="|".join(RUN_FAMILIES),
     localrule: True
     shell:
-        "gaher analysis aggregate-runs --family {wildcards.family} --runs {input.runs} "
-        "--runs-out {output.runs} --curves-out {output.curves} > {log} 2>&1"
+        "gaher analysis aggregate-runs --family {wildcards.family} --runs {input.runs:q} "
+        "--runs-out {output.runs:q} --curves-out {output.curves:q} > {log:q} 2>&1"
 
 
 rule aggregate_ga:
@@ -72,8 +34,8 @@ rule aggregate_ga:
         analysis_bench("aggregate_ga")
     localrule: True
     shell:
-        "gaher analysis aggregate-ga --assessed {input.assessed} --best {input.best} "
-        "--progress-out {output.progress} --best-out {output.best} > {log} 2>&1"
+        "gaher analysis aggregate-ga --assessed {input.assessed:q} --best {input.best:q} "
+        "--progress-out {output.progress:q} --best-out {output.best:q} > {log:q} 2>&1"
 
 
 rule summarise_curves:
@@ -93,9 +55,9 @@ rule summarise_curves:
         family="|".join(RUN_FAMILIES),
     localrule: True
     shell:
-        "gaher analysis summarise-curves --curves {input} --family {wildcards.family} "
+        "gaher analysis summarise-curves --curves {input:q} --family {wildcards.family} "
         "--resamples {params.resamples} --seed {params.seed} --confidence {params.confidence} "
-        "--out {output} > {log} 2>&1"
+        "--out {output:q} > {log:q} 2>&1"
 
 
 rule table_params:
@@ -112,8 +74,8 @@ rule table_params:
         analysis_bench("table_params")
     localrule: True
     shell:
-        "gaher analysis table-params --best {input.best} --runs {input.runs} "
-        "--out {output.csv} --out {output.md} --out {output.tex} > {log} 2>&1"
+        "gaher analysis table-params --best {input.best:q} --runs {input.runs:q} "
+        "--out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
 
 
 rule table_epochs:
@@ -133,12 +95,5 @@ rule table_epochs:
         analysis_bench("table_epochs")
     localrule: True
     shell:
-        "gaher analysis table-epochs --runs {input} --resamples {params.resamples} --seed {params.seed} "
-        "--confidence {params.confidence} --out {output.csv} --out {output.md} --out {output.tex} > {log} 2>&1"
-
-
-ALL_TARGETS.extend(
-    res(f"tables/{name}")
-    for name in ("table_params.csv", "table_params.md", "table_params.tex", "table_epochs.csv",
-                 "table_epochs.md", "table_epochs.tex")
-)
+        "gaher analysis table-epochs --runs {input:q} --resamples {params.resamples} --seed {params.seed} "
+        "--confidence {params.confidence} --out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"

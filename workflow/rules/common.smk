@@ -14,9 +14,12 @@
 #   compare_variants(task)                      -> ["original", "paper_table1", "polyak_gamma-ga0", ..., "all-ga0", ...]
 #   compare_runs(task)                          -> [run.json], every variant x evaluation seed
 #   compare_run(task, variant, seed)            -> one run.json
-# ALL_TARGETS: the default target's files; ga.smk, train.smk and the analysis rules extend it.
+#   default_targets()                           -> every file of the default target (below)
 
 import os
+import re
+import shutil
+from pathlib import Path
 
 from gaher.config import SEARCHED_PARAMS
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
@@ -29,7 +32,7 @@ class WorkflowConfigError(ValueError):
 
 
 R = config["results_dir"].rstrip("/")
-ALL_TARGETS = []
+ANALYSIS = config["analysis"]
 
 # experiment wildcard -> its config block, and what its GA searches.
 GA_EXPERIMENTS = {"polyak_gamma": "ga_polyak_gamma", "all": "ga_all"}
@@ -213,6 +216,12 @@ def ga_population_files(experiment, task, ga_seed):
     return [f"{ga_dir(experiment, task, ga_seed)}/gen{g:03d}.json" for g in ga_generations(experiment, task, ga_seed)]
 
 
+def ga_run_files(experiment, task, ga_seed):
+    """run.json of every individual of every generation of one GA run."""
+    return [f"{d}/run.json" for g in ga_generations(experiment, task, ga_seed)
+            for d in ga_run_dirs(experiment, task, ga_seed, g)]
+
+
 def ga_assessed_files(experiment, task, ga_seed):
     return [f"{ga_dir(experiment, task, ga_seed)}/gen{g:03d}.assessed.json"
             for g in ga_generations(experiment, task, ga_seed)]
@@ -269,10 +278,6 @@ def train_flags(settings):
 
 
 # ---------------------------------------------------------------- input, params and threads functions
-
-
-def all_targets(wildcards):
-    return ALL_TARGETS
 
 
 def run_dir(wildcards, output):
@@ -342,3 +347,106 @@ TRAIN_RUNTIME = config["resources"]["train"]["runtime"]
 TRAIN_MEM_MB = config["resources"]["train"]["mem_mb"]
 STEP_RUNTIME = config["resources"]["ga_step"]["runtime"]
 STEP_MEM_MB = config["resources"]["ga_step"]["mem_mb"]
+
+
+# ---------------------------------------------------------------- analysis (aggregate, plots, paper)
+
+RUN_FAMILIES = ("tau_sweep", "compare")
+TABLE_NAMES = ("table_params", "table_epochs")
+TABLE_FORMATS = ("csv", "md", "tex")
+FIGURE_AXES = ("epochs", "env_steps")
+CURVE_FIGURES = {
+    "tau_sweep": ("tau_sweep", "plot-tau-sweep"),
+    "polyak_gamma": ("compare", "plot-polyak-gamma"),
+    "all_params": ("compare", "plot-all-params"),
+    "param_sets": ("compare", "plot-param-sets"),
+}
+# figure -> (the curve summary it reads, its `gaher analysis` command)
+REPORT_TEX = Path(workflow.basedir) / "paper" / "report.tex"
+# Build the PDF by default only where LaTeX is installed; nothing else needs it.
+LATEX = shutil.which("latexmk") is not None and shutil.which("pdflatex") is not None
+
+
+def analysis_log(rel):
+    return log_of(f"analysis/{rel}")
+
+
+def analysis_bench(rel):
+    return bench_of(f"analysis/{rel}")
+
+
+def ga_runs_all():
+    return [(experiment, task, seed) for experiment in GA_EXPERIMENTS for task, seed in ga_runs(experiment)]
+
+
+def family_runs(family):
+    """run.json of every run of the family: the sweep's, or every compare variant x seed."""
+    if family == "tau_sweep":
+        return tau_sweep_runs()
+    return [path for task in compare_tasks() for path in compare_runs(task)]
+
+
+def family_run_files(wildcards):
+    return family_runs(wildcards.family)
+
+
+def family_progress_files(wildcards):
+    """progress.csv beside each run.json: read too, so a changed curve re-aggregates."""
+    return [str(Path(path).with_name("progress.csv")) for path in family_runs(wildcards.family)]
+
+
+def all_ga_assessed(wildcards):
+    return [path for run in ga_runs_all() for path in ga_assessed_files(*run)]
+
+
+def all_ga_best(wildcards):
+    return [ga_best_file(*run) for run in ga_runs_all()]
+
+
+def figure_summary(wildcards):
+    return res(f"tables/curve_summary_{CURVE_FIGURES[wildcards.figure][0]}.csv")
+
+
+def figure_command(wildcards):
+    return CURVE_FIGURES[wildcards.figure][1]
+
+
+def report_tex_inputs(wildcards):
+    """The generated files report.tex includes (\\includegraphics, \\input), under R."""
+    text = re.sub(r"(?<!\\)%.*", "", REPORT_TEX.read_text(encoding="utf-8"))
+    return [res(path) for path in re.findall(r"\\(?:includegraphics|input)\s*(?:\[[^\]]*\])?\{([^}]+)\}", text)]
+
+
+def paper_outdir(wildcards, output):
+    """R/paper: where latexmk writes the PDF and its auxiliary files."""
+    return os.path.dirname(output[0])
+
+
+def paper_texinputs(wildcards, output):
+    """R: report.tex's \\input and \\includegraphics paths are relative to it."""
+    return os.path.dirname(os.path.dirname(output[0]))
+
+
+# ---------------------------------------------------------------- the default target
+
+
+def default_targets(wildcards):
+    """Every file the default run makes, intermediates included: a deleted run.json, generation
+    file or aggregated table is then rebuilt by the next run instead of silently left stale."""
+    targets = []
+    for family in RUN_FAMILIES:
+        runs = family_runs(family)
+        targets += runs + [str(Path(path).with_name("progress.csv")) for path in runs]
+        targets += [res(f"tables/{kind}_{family}.csv") for kind in ("runs", "curves", "curve_summary")]
+    for run in ga_runs_all():
+        targets += [ga_config_file(*run), *ga_population_files(*run), *ga_run_files(*run),
+                    *ga_assessed_files(*run), ga_best_file(*run)]
+    targets += [res("tables/ga_progress.csv"), res("tables/ga_best.csv")]
+    targets += [res(f"tables/{name}.{ext}") for name in TABLE_NAMES for ext in TABLE_FORMATS]
+    targets += [res(f"figures/{figure}_{axis}.{ext}") for figure in CURVE_FIGURES for axis in FIGURE_AXES
+                for ext in ("pdf", "png")]
+    targets += [res(f"figures/ga_progress.{ext}") for ext in ("pdf", "png")]
+    targets.append(res("paper/numbers.tex"))
+    if LATEX:
+        targets.append(res("paper/report.pdf"))
+    return targets

@@ -2,12 +2,6 @@
 # breed gen001 -> ... -> best.json. Every generation's size is known from the config, so the whole
 # DAG is static and `snakemake -n` lists every training.
 
-for _experiment, _runs in GA_RUNS.items():
-    for _task, _seed in _runs:
-        ALL_TARGETS.append(ga_config_file(_experiment, _task, _seed))
-        ALL_TARGETS.append(ga_best_file(_experiment, _task, _seed))
-
-
 rule ga_config:
     output:
         res(GA_REL, "config.json"),

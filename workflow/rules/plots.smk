@@ -2,24 +2,6 @@
 # report) and a PNG (for `snakemake --report`, captions in workflow/report/), against epochs as in
 # the paper and against env steps, which stay comparable across worker counts.
 
-FIGURE_AXES = ("epochs", "env_steps")
-CURVE_FIGURES = {
-    "tau_sweep": ("tau_sweep", "plot-tau-sweep"),
-    "polyak_gamma": ("compare", "plot-polyak-gamma"),
-    "all_params": ("compare", "plot-all-params"),
-    "param_sets": ("compare", "plot-param-sets"),
-}
-# figure -> (the curve summary it reads, its `gaher analysis` command)
-
-
-def figure_summary(wildcards):
-    return res(f"tables/curve_summary_{CURVE_FIGURES[wildcards.figure][0]}.csv")
-
-
-def figure_command(wildcards):
-    return CURVE_FIGURES[wildcards.figure][1]
-
-
 rule plot_curves:
     # One job per figure draws it against both x axes: half the Python start-ups of one per axis.
     input:
@@ -42,9 +24,9 @@ rule plot_curves:
         figure="|".join(CURVE_FIGURES),
     localrule: True
     shell:
-        "gaher analysis {params.command} --summary {input} --scale-note {params.scale_note:q} "
-        "--out {output.pdf} --out {output.png} --env-steps-out {output.steps_pdf} "
-        "--env-steps-out {output.steps_png} > {log} 2>&1"
+        "gaher analysis {params.command} --summary {input:q} --scale-note {params.scale_note:q} "
+        "--out {output.pdf:q} --out {output.png:q} --env-steps-out {output.steps_pdf:q} "
+        "--env-steps-out {output.steps_png:q} > {log:q} 2>&1"
 
 
 rule plot_ga_progress:
@@ -62,11 +44,5 @@ rule plot_ga_progress:
         analysis_bench("figures/ga_progress")
     localrule: True
     shell:
-        "gaher analysis plot-ga-progress --progress {input} --scale-note {params.scale_note:q} "
-        "--out {output.pdf} --out {output.png} > {log} 2>&1"
-
-
-ALL_TARGETS.extend(
-    res(f"figures/{figure}_{axis}.{ext}") for figure in CURVE_FIGURES for axis in FIGURE_AXES for ext in ("pdf", "png")
-)
-ALL_TARGETS.extend(res(f"figures/ga_progress.{ext}") for ext in ("pdf", "png"))
+        "gaher analysis plot-ga-progress --progress {input:q} --scale-note {params.scale_note:q} "
+        "--out {output.pdf:q} --out {output.png:q} > {log:q} 2>&1"

@@ -2,11 +2,6 @@
 # the paper's Table 1) vs GA parameters (Fig. 2-4). The sweep trains every epoch (--no-stop) so
 # that its curves are complete; the comparison too unless compare.stop is true.
 
-ALL_TARGETS.extend(tau_sweep_runs())
-for _task in compare_tasks():
-    ALL_TARGETS.extend(compare_runs(_task))
-
-
 rule tau_sweep_train:
     output:
         run=res(TAU_SWEEP_REL, "run.json"),

@@ -35,7 +35,8 @@ include: {common!r}
 
 import json
 
-_ga = [[e, t, s, GA_CONFIGS[(e, t, s)], ga_assessed_files(e, t, s), ga_best_file(e, t, s)]
+_ga = [[e, t, s, GA_CONFIGS[(e, t, s)], ga_assessed_files(e, t, s), ga_best_file(e, t, s),
+        ga_config_file(e, t, s), ga_population_files(e, t, s), ga_run_files(e, t, s)]
        for e in GA_EXPERIMENTS for t, s in ga_runs(e)]
 _compare = [[t, p] for t in compare_tasks() for p in compare_runs(t)]
 with open({out!r}, "w") as _f:
@@ -49,12 +50,13 @@ rule nothing:
 """
 
 
-def workflow_paths(configfiles: list[Path], tmp: Path) -> dict[str, Any]:
-    """What the workflow's input functions return for these config files (later ones override)."""
-    snakefile, out = tmp / "dump.smk", tmp / "paths.json"
-    snakefile.write_text(_DUMP.format(schema=str(REPO / "workflow/schemas/config.schema.yaml"),
-                                      common=str(REPO / "workflow/rules/common.smk"), out=str(out)))
-    cmd = [SNAKEMAKE, "-s", str(snakefile), "-d", str(REPO), "-n", "--cores", "1", "--quiet", "all",
+def workflow_paths(configfiles: list[Path], tmp: Path, workdir: Path) -> dict[str, Any]:
+    """What the workflow's input functions return for these config files (later ones override),
+    with Snakemake running in ``workdir`` (a copy of the workflow: it writes .snakemake/ there)."""
+    snakefile, out = workdir / "dump.smk", tmp / "paths.json"
+    snakefile.write_text(_DUMP.format(schema=str(workdir / "workflow/schemas/config.schema.yaml"),
+                                      common=str(workdir / "workflow/rules/common.smk"), out=str(out)))
+    cmd = [SNAKEMAKE, "-s", str(snakefile), "-d", str(workdir), "-n", "--cores", "1", "--quiet", "all",
            "--configfile", *map(str, configfiles)]
     subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=60)
     return json.loads(out.read_text())
@@ -100,12 +102,15 @@ def write_fake_tree(paths: dict[str, Any], epochs: int = 8) -> None:
         write_run(Path(run_json).parent, task, seed, params, 0.1 + 0.5 * (1 - polyak) + 0.02 * seed, epochs,
                   stop_at)
     best = {}
-    for experiment, task, ga_seed, config, assessed, best_file in paths["ga"]:
+    for experiment, task, ga_seed, config, assessed, best_file, config_file, populations, runs in paths["ga"]:
         ga_dir = Path(best_file).parent
         _, record = run_synthetic(config, "synthetic-distance", ga_dir)
-        expected = {Path(p).name for p in assessed} | {Path(best_file).name}
-        written = {p.name for p in ga_dir.iterdir() if p.name.endswith(".assessed.json") or p.name == "best.json"}
+        expected = {Path(p).name for p in [*assessed, *populations]} | {Path(best_file).name}
+        written = {p.name for p in ga_dir.iterdir() if p.suffix == ".json"}
         assert expected <= written, f"the synthetic GA wrote {sorted(written)}, the workflow reads {sorted(expected)}"
+        write_json_atomic(config_file, config)
+        for run_json in runs:  # the analysis reads the assessed files; the runs need only exist
+            write_json_atomic(run_json, {"status": "synthetic", "config": config["train"]})
         best[f"{experiment}-ga{ga_seed}", task] = record["params"]
     for task, run_json in paths["compare"]:
         _, variant, seed = _parts(run_json)

@@ -1,5 +1,5 @@
-# Used by a plain `snakemake` run from the repository root (Snakemake finds profiles/default next
-# to workflow/Snakefile). Local execution on this machine's cores.
+# Used by a plain `snakemake` run from the repository root: Snakemake finds profiles/default beside
+# the Snakefile. Local execution on this machine's cores.
 cores: 2
 # An interrupted run (Ctrl-C, a killed job, a crash) leaves incomplete outputs; redo them.
 rerun-incomplete: true
