@@ -91,12 +91,13 @@ def _single_thread() -> None:
 def _stock_fetch_obs():
     """Build every Fetch env of the trainer with gymnasium-robotics' own joint reads (fast_obs=False)."""
     from gaher import tasks
+    from gaher.envs.fetch import make_fetch_env
 
     original = tasks.TaskSpec.make
 
     def make(spec):
         if spec.name.startswith("Fetch"):
-            return tasks.make_fetch_env(spec.name, fast_obs=False)
+            return make_fetch_env(spec.name, fast_obs=False)
         return original(spec)
 
     tasks.TaskSpec.make = make
@@ -125,7 +126,7 @@ def setup_ours(task: str, variant: str, seed: int, n_cycles: int) -> Setup:
     with stock:
         trainer = Trainer(cfg)
     if variant == "ours-fp32-stockobs":
-        assert not any(type(env._utils).__name__ == "_FetchUtils" for env in trainer.train_worker.envs)
+        assert not any(type(env._utils).__name__ == "FastFetchUtils" for env in trainer.train_worker.envs)
     steps = [0]
 
     def one_cycle() -> None:

@@ -28,8 +28,8 @@ def main() -> None:
         cfg = TrainConfig(task="FetchReach-v4", seed=seed, epochs=args.epochs, stop_at=0.85,
                           precision=args.precision)
         record = train(cfg, args.out / f"{args.precision}_seed{seed}", log=lambda _: None)
-        print(f"| {seed} | {record['epochs_to_threshold']} | {record['env_steps_to_threshold']} | "
-              f"{record['final_test_success']:.2f} | {record['wall_s']:.1f} |", flush=True)
+        print(f"| {seed} | {record.epochs_to_threshold} | {record.env_steps_to_threshold} | "
+              f"{record.final_test_success:.2f} | {record.wall_s:.1f} |", flush=True)
 
 
 if __name__ == "__main__":

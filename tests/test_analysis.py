@@ -10,10 +10,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gaher.analysis import cli, logs, metrics, numbers, statistics, tables
+from gaher.analysis import cli, formatting, logs, metrics, numbers, statistics, tables
+from gaher.atomic import write_json_atomic, write_text_atomic
 from gaher.config import ORIGINAL_PARAMS
 from gaher.ga.synthetic import run_synthetic
-from gaher.io import write_json_atomic, write_text_atomic
 from gaher.published import FOLLOWUP_EPOCHS, PAPER_TABLE1
 
 TASK = "FetchPush-v4"
@@ -82,7 +82,7 @@ def test_to_threshold_gives_epoch_and_env_steps_of_the_first_hit():
 
 
 def test_reached_drops_none_and_nan():
-    assert metrics.reached([3, None, float("nan"), 5.0]) == [3.0, 5.0]
+    assert metrics.reached_values([3, None, float("nan"), 5.0]) == [3.0, 5.0]
 
 
 # ---------------------------------------------------------------- statistics
@@ -211,9 +211,9 @@ def test_params_table_puts_ours_beside_the_papers(compare_runs, ga_dir):
 
 
 def test_number_formats_and_renderers():
-    assert tables.fmt_number(0.880, 3) == "0.88" and tables.fmt_number(12.0, 1) == "12"
-    assert tables.fmt_number(float("nan"), 1) == "n/a"
-    assert tables.fmt_interval(12.6, 10.25, 15.0, 1) == "12.6 [10.2, 15]"
+    assert formatting.fmt_number(0.880, 3) == "0.88" and formatting.fmt_number(12.0, 1) == "12"
+    assert formatting.fmt_number(float("nan"), 1) == "n/a"
+    assert formatting.fmt_interval(12.6, 10.25, 15.0, 1) == "12.6 [10.2, 15]"
     frame = pd.DataFrame({"a_b": ["x|y"], "c": ["50%"]})
     assert tables.render_markdown(frame) == "| a_b | c |\n| --- | --- |\n| x\\|y | 50% |\n"
     assert "a\\_b & c" in tables.render_latex(frame) and "50\\%" in tables.render_latex(frame)
@@ -221,7 +221,7 @@ def test_number_formats_and_renderers():
 
 def test_numbers_macros():
     assert numbers.macro_name("epochs", "polyak_gamma", "FetchPickAndPlace-v4") == "EpochsPolyakGammaFetchPickAndPlace"
-    assert numbers.count_text([3, 3]) == "3" and numbers.count_text([2, 3]) == "2 to 3"
+    assert formatting.count_text([3, 3]) == "3" and formatting.count_text([2, 3]) == "2 to 3"
     assert numbers.numbers_tex({"B": "2", "A": "1"}).splitlines()[1:] == [r"\newcommand{\A}{1}", r"\newcommand{\B}{2}"]
     with pytest.raises(ValueError, match="letters only"):
         numbers.numbers_tex({"Epochs2": "1"})
@@ -283,4 +283,4 @@ def test_cli_reports_bad_input_with_exit_code_2(tmp_path, capsys):
     code = cli.main(["aggregate-runs", "--family", "compare", "--runs", str(tmp_path / "missing"),
                      "--runs-out", str(tmp_path / "r.csv"), "--curves-out", str(tmp_path / "c.csv")])
     assert code == 2
-    assert "cannot read" in capsys.readouterr().err
+    assert f"{tmp_path / 'missing' / 'run.json'} does not exist" in capsys.readouterr().err

@@ -5,15 +5,15 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import types
 from pathlib import Path
 
 import pytest
 import yaml
 
+from gaher.atomic import write_json_atomic
+from gaher.cli import parse_train_args
 from gaher.config import TrainConfig
 from gaher.ga.cli import main
-from gaher.io import write_json_atomic
 
 CONFIG = {
     "population_size": 6,
@@ -30,19 +30,22 @@ CONFIG = {
 
 @pytest.fixture
 def trainer(monkeypatch):
-    """A stand-in for gaher.trainer: epochs to threshold from polyak, None past the budget."""
+    """A stand-in for `gaher train`, which `gaher ga evaluate` runs as a process: it parses the
+    command line as the real one does, then writes a run.json with epochs to threshold from polyak."""
     calls: list[tuple[TrainConfig, Path]] = []
 
-    def train(cfg: TrainConfig, out_dir: Path) -> dict:
+    def run(command: list[str], check: bool = False) -> subprocess.CompletedProcess:
+        assert command[:4] == [sys.executable, "-m", "gaher", "train"]
+        cfg, out_dir = parse_train_args(command[4:])
         calls.append((cfg, out_dir))
         epochs = 1 + round(1000 * (cfg.polyak - 0.3)) * 2 + round(1000 * (cfg.gamma - 0.9))
         record = {"status": "ok", "epochs_to_threshold": epochs if epochs <= cfg.epochs else None,
                   "env_steps_to_threshold": 1000 * epochs if epochs <= cfg.epochs else None,
                   "epochs_run": min(epochs, cfg.epochs), "config": cfg.to_dict()}
         write_json_atomic(out_dir / "run.json", record)
-        return record
+        return subprocess.CompletedProcess(command, 0)
 
-    monkeypatch.setitem(sys.modules, "gaher.trainer", types.SimpleNamespace(train=train))
+    monkeypatch.setattr("gaher.ga.cli.subprocess.run", run)
     return calls
 
 
@@ -134,16 +137,17 @@ def test_a_failed_run_stops_assess_naming_the_run(tmp_path, monkeypatch, trainer
 
 
 def test_evaluate_reports_a_failed_training(tmp_path, monkeypatch, capsys):
-    def train(cfg, out_dir):
-        # The trainer's contract: write run.json with status 'error', then raise.
-        raise RuntimeError("NaN in the critic")
+    def run(command, check=False):
+        # `gaher train` exits 1 when its training failed (run.json then has status 'error').
+        return subprocess.CompletedProcess(command, 1)
 
-    monkeypatch.setitem(sys.modules, "gaher.trainer", types.SimpleNamespace(train=train))
+    monkeypatch.setattr("gaher.ga.cli.subprocess.run", run)
     write_json_atomic(tmp_path / "ga.json", {"population_size": 2, "generations": 1})
     assert main(["init", "--config", str(tmp_path / "ga.json"), "--out", str(tmp_path / "gen000.json")]) == 0
     assert main(["evaluate", "--population", str(tmp_path / "gen000.json"), "--index", "0",
                  "--out", str(tmp_path / "r")]) == 1
-    assert "NaN in the critic" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "training of g000-i00 in" in err and "(gaher train exit code 1)" in err
     assert main(["evaluate", "--population", str(tmp_path / "gen000.json"), "--index", "2",
                  "--out", str(tmp_path / "r")]) == 2
     assert "--index 2 is outside 0..1" in capsys.readouterr().err

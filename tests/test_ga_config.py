@@ -61,8 +61,6 @@ def test_subset_fills_fixed_values_and_bounds(tmp_path):
     ({"seed": -1}, "seed = -1 must be an integer >= 0"),
     ({"pairs": 0}, "pairs = 0 must be an integer >= 1"),
     ({"train": {"gamma": 0.9}}, "train: gamma may not be set here"),
-    ({"train": {"task": "Nope-v0"}}, "train: task: unknown task 'Nope-v0'"),
-    ({"train": {"epochs": 0}}, "train: epochs = 0 must be an integer >= 1"),
     ({"populaton_size": 10}, "unknown GA config field(s): populaton_size"),
 ])
 def test_invalid_fields_are_named(override, message):

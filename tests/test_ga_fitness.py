@@ -56,7 +56,7 @@ def test_failed_missing_or_unreadable_runs_stop_with_the_run_named(case, tmp_pat
     with pytest.raises(GAError, match=rf"run {run_dir} \(individual g000-i00\) failed.*MuJoCo exploded"):
         run_outcome(run_dir, ind, config)
     (run_dir / "run.json").write_text("{not json")
-    with pytest.raises(GAError, match=rf"run {run_dir} .*unreadable run.json"):
+    with pytest.raises(GAError, match=rf"run {run_dir} .*cannot read {run_dir}/run.json"):
         run_outcome(run_dir, ind, config)
     with pytest.raises(GAError, match=rf"run {tmp_path / 'nowhere'} .*no run.json"):
         run_outcome(tmp_path / "nowhere", ind, config)

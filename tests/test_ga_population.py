@@ -7,6 +7,7 @@ from typing import Any
 
 import pytest
 
+from gaher.atomic import dumps_json
 from gaher.config import ORIGINAL_PARAMS
 from gaher.ga import evaluations_in_generation
 from gaher.ga.population import (
@@ -18,7 +19,6 @@ from gaher.ga.population import (
     check_file,
     initial_population,
 )
-from gaher.io import dumps_json
 
 
 def outcome(fitness: float) -> dict[str, Any]:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from gaher.config import ConfigError, TrainConfig
-from gaher.tasks import make_fetch_env
+from gaher.envs.fetch import make_fetch_env
 from gaher.trainer import PROGRESS_COLUMNS, WALL_CLOCK_COLUMNS, success_rate, train
 
 TINY = {"task": "FetchReach-v4", "epochs": 2, "n_cycles": 2, "n_batches": 3, "batch_size": 32,
@@ -43,21 +43,21 @@ def test_cli_smoke_run_writes_progress_and_run_json(tmp_path):
 def test_workers_scale_episodes_per_cycle(tmp_path):
     record = train(TrainConfig.from_dict({**TINY, "workers": 3, "epochs": 1}), tmp_path)
     assert int(_rows(tmp_path)[0]["env_steps"]) == 2 * 3 * 2 * 50
-    assert record["epochs_run"] == 1
+    assert record.epochs_run == 1
 
 
 def test_stop_rule_ends_at_first_epoch_reaching_threshold(tmp_path):
     record = train(TrainConfig.from_dict({**TINY, "epochs": 5, "stop_at": 0.0, "stop": True}), tmp_path)
-    assert record["epochs_to_threshold"] == 1
-    assert record["env_steps_to_threshold"] == 200
+    assert record.epochs_to_threshold == 1
+    assert record.env_steps_to_threshold == 200
     assert len(_rows(tmp_path)) == 1
 
 
 def test_threshold_never_reached_gives_null(tmp_path):
     record = train(TrainConfig.from_dict({**TINY, "stop_at": 1.0, "stop": True}), tmp_path)
     # An untrained FetchReach policy does not succeed in every test episode.
-    assert record["status"] == "ok"
-    assert record["epochs_to_threshold"] is None and record["epochs_run"] == 2
+    assert record.status == "ok"
+    assert record.epochs_to_threshold is None and record.epochs_run == 2
 
 
 def test_same_seed_gives_identical_progress_apart_from_wall_clock(tmp_path):
@@ -79,8 +79,8 @@ def test_same_seed_gives_identical_progress_apart_from_wall_clock(tmp_path):
 ])
 def test_any_value_in_unit_interval_ends_ok_or_diverged(tmp_path, params):
     record = train(TrainConfig.from_dict({**TINY, **params}), tmp_path)
-    assert record["status"] in ("ok", "diverged")
-    assert json.loads((tmp_path / "run.json").read_text())["status"] == record["status"]
+    assert record.status in ("ok", "diverged")
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == record.status
 
 
 @pytest.mark.parametrize(("args", "field"), [
@@ -144,3 +144,42 @@ def test_an_unwritable_out_is_refused_before_any_training(tmp_path):
     assert f"--out: cannot write the run directory {out}" in done.stderr
     assert "run.json" not in done.stderr  # no pointer to a file that cannot exist
     assert "epoch 1" not in done.stderr  # nothing trained
+
+
+def test_a_non_finite_loss_ends_the_run_as_diverged_with_exit_code_0(tmp_path, monkeypatch):
+    # The detection itself is under test, so the NaN is injected where a real one would appear.
+    import torch
+
+    from gaher import cli
+    from gaher.ddpg import DDPG, UpdateStats
+
+    real_update = DDPG.update
+
+    def nan_update(self, *args):
+        stats = real_update(self, *args)
+        return UpdateStats(critic_loss=torch.tensor(float("nan")), actor_loss=stats.actor_loss)
+
+    monkeypatch.setattr(DDPG, "update", nan_update)
+    out = tmp_path / "run"
+    args = ["train", "--out", str(out), "--epochs", "2", "--n-cycles", "1", "--n-batches", "2", "--batch-size", "16",
+            "--n-test-rollouts", "1", "--hidden", "8"]
+    assert cli.main(args) == 0
+    record = json.loads((out / "run.json").read_text())
+    assert record["status"] == "diverged" and "non-finite" in record["message"]
+    assert record["epochs_run"] == 0 and record["wall_s"] is not None
+
+
+def test_a_training_error_leaves_run_json_with_status_error_and_exit_code_1(tmp_path, monkeypatch, capsys):
+    from gaher import cli
+    from gaher.trainer import Trainer
+
+    def broken_cycle(self):
+        raise RuntimeError("simulated crash in a cycle")
+
+    monkeypatch.setattr(Trainer, "cycle", broken_cycle)
+    out = tmp_path / "run"
+    assert cli.main(["train", "--out", str(out), "--epochs", "1", "--hidden", "8"]) == 1
+    record = json.loads((out / "run.json").read_text())
+    assert record["status"] == "error" and "simulated crash" in record["message"]
+    assert record["wall_s"] is not None and record["versions"]["gaher"]
+    assert f"details in {out / 'run.json'}" in capsys.readouterr().err

@@ -67,19 +67,24 @@ def _params_from(path: Path) -> dict[str, float]:
     return params
 
 
-def train_main(argv: list[str]) -> int:
+def parse_train_args(argv: list[str]) -> tuple[TrainConfig, Path]:
+    """The training config and run directory of a `gaher train` command line; ConfigError names a bad option."""
     parser = _train_parser()
     args = parser.parse_args(argv)
     values = {k: v for k, v in vars(args).items() if k not in ("out", "no_stop", "params_from")}
     values["stop"] = not args.no_stop
+    if args.params_from is not None:
+        given = {arg.split("=", 1)[0] for arg in argv if arg.startswith("--")}
+        explicit = {a.dest for a in parser._actions if given.intersection(a.option_strings)}
+        for name, value in _params_from(args.params_from).items():
+            if name not in explicit:
+                values[name] = value
+    return TrainConfig.from_dict(values), args.out
+
+
+def train_main(argv: list[str]) -> int:
     try:
-        if args.params_from is not None:
-            given = {arg.split("=", 1)[0] for arg in argv if arg.startswith("--")}
-            explicit = {a.dest for a in parser._actions if given.intersection(a.option_strings)}
-            for name, value in _params_from(args.params_from).items():
-                if name not in explicit:
-                    values[name] = value
-        cfg = TrainConfig.from_dict(values)
+        cfg, out = parse_train_args(argv)
     except ConfigError as err:
         print(f"gaher train: error: {err}", file=sys.stderr)
         return 2
@@ -89,15 +94,15 @@ def train_main(argv: list[str]) -> int:
         print(message, file=sys.stderr, flush=True)
 
     try:
-        record = train(cfg, args.out, log=log)
+        record = train(cfg, out, log=log)
     except OutputError as err:
         print(f"gaher train: error: --out: {err}", file=sys.stderr)
         return 2
     except Exception as err:
-        details = f" (details in {args.out / 'run.json'})" if (args.out / "run.json").exists() else ""
+        details = f" (details in {out / 'run.json'})" if (out / "run.json").exists() else ""
         print(f"gaher train: error: {err}{details}", file=sys.stderr)
         return 1
-    log(f"status {record['status']}  epochs_to_threshold {record['epochs_to_threshold']}  -> {args.out}")
+    log(f"status {record.status}  epochs_to_threshold {record.epochs_to_threshold}  -> {out}")
     return 0
 
 

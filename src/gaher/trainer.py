@@ -25,11 +25,12 @@ import numpy as np
 import torch
 
 import gaher
+from gaher.atomic import write_text_atomic
 from gaher.config import TrainConfig
 from gaher.ddpg import DDPG
 from gaher.her import ReplayBuffer, sample_her_transitions
-from gaher.io import write_json_atomic, write_text_atomic
 from gaher.normalizer import Normalizer
+from gaher.records import RunRecord
 from gaher.rollout import RolloutWorker
 from gaher.tasks import get_task
 
@@ -194,20 +195,17 @@ class Trainer:
         return success_rate(np.concatenate(successes)), mean_q
 
 
-def train(cfg: TrainConfig, out_dir: Path, log=print) -> dict[str, Any]:
+def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
     """Run training, writing progress.csv each epoch and run.json at the end; returns run.json's record."""
     out_dir = Path(out_dir)
     check_writable(out_dir)
-    torch.set_num_threads(cfg.threads)
-    record: dict[str, Any] = {
-        "config": cfg.to_dict(), "stop_at": cfg.stop_at, "status": "ok", "message": "",
-        "epochs_to_threshold": None, "env_steps_to_threshold": None, "epochs_run": 0,
-        "final_test_success": None, "best_test_success": None,
-        "versions": versions(), "git_commit": git_commit(),
-    }
+    record = RunRecord(config=cfg.to_dict(), stop_at=cfg.stop_at)
     rows: list[dict[str, Any]] = []
     start = time.perf_counter()
     try:
+        # Inside the try: a failure here too leaves a run.json with status 'error'.
+        torch.set_num_threads(cfg.threads)
+        record.versions, record.git_commit = versions(), git_commit()
         trainer = Trainer(cfg)
         env_steps = episodes = updates = 0
         for epoch in range(1, cfg.epochs + 1):
@@ -226,24 +224,25 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> dict[str, Any]:
                 "train/critic_loss": critic_loss, "train/actor_loss": actor_loss,
             })
             write_text_atomic(out_dir / "progress.csv", progress_csv(rows))
-            record["epochs_run"] = epoch
-            record["final_test_success"] = test_success
-            record["best_test_success"] = max(record["best_test_success"] or 0.0, test_success)
+            record.epochs_run = epoch
+            record.final_test_success = test_success
+            record.best_test_success = max(record.best_test_success or 0.0, test_success)
             log(f"[{cfg.task} seed {cfg.seed}] epoch {epoch}/{cfg.epochs}  test success {test_success:.3f}  "
                 f"env steps {env_steps}  {rows[-1]['wall_s']:.1f} s")
-            if record["epochs_to_threshold"] is None and test_success >= cfg.stop_at:
-                record["epochs_to_threshold"] = epoch
-                record["env_steps_to_threshold"] = env_steps
+            if record.epochs_to_threshold is None and test_success >= cfg.stop_at:
+                record.epochs_to_threshold = epoch
+                record.env_steps_to_threshold = env_steps
                 if cfg.stop:
                     break
     except Diverged as err:
-        record["status"], record["message"] = "diverged", str(err)
+        record.status, record.message = "diverged", str(err)
         log(f"[{cfg.task} seed {cfg.seed}] diverged: {err}")
     except Exception as err:
-        record["status"] = "error"
-        record["message"] = "".join(traceback.format_exception_only(type(err), err)).strip()
-        write_json_atomic(out_dir / "run.json", record)
+        record.status = "error"
+        record.message = "".join(traceback.format_exception_only(type(err), err)).strip()
+        record.wall_s = round(time.perf_counter() - start, 3)
+        record.write(out_dir)
         raise
-    record["wall_s"] = round(time.perf_counter() - start, 3)
-    write_json_atomic(out_dir / "run.json", record)
+    record.wall_s = round(time.perf_counter() - start, 3)
+    record.write(out_dir)
     return record

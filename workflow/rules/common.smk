@@ -21,7 +21,7 @@ import re
 import shutil
 from pathlib import Path
 
-from gaher.config import SEARCHED_PARAMS
+from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS, ConfigError, TrainConfig
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
 from gaher.param_sets import PARAM_SETS, param_set
 from gaher.tasks import TASKS
@@ -147,6 +147,11 @@ for _experiment, _block in GA_EXPERIMENTS.items():
         except GAConfigError as _err:
             raise WorkflowConfigError(f"config ga / {_block}.ga (GA run {_experiment} {_task} ga{_seed}): "
                                       f"{_err}") from None
+        try:  # the trainings' options, as the first evaluation will build them
+            TrainConfig.from_dict({**_cfg["train"], **ORIGINAL_PARAMS, "seed": _full["train_seed"]})
+        except ConfigError as _err:
+            raise WorkflowConfigError(f"config train / ga.train / {_block}.ga.train (GA run {_experiment} {_task} "
+                                      f"ga{_seed}): {_err}") from None
         GA_CONFIGS[(_experiment, _task, _seed)] = _cfg
         GA_EVALUATIONS[(_experiment, _task, _seed)] = [
             evaluations_in_generation(_full, g) for g in range(_full["generations"])

@@ -17,7 +17,7 @@ rule ga_config:
         mem_mb=STEP_MEM_MB,
     localrule: True
     run:
-        from gaher.io import write_json_atomic
+        from gaher.atomic import write_json_atomic
 
         write_json_atomic(output[0], params.ga_config)
         with open(log[0], "w") as handle:

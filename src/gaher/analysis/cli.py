@@ -18,7 +18,7 @@ import pandas as pd
 from gaher.analysis import logs, tables
 from gaher.analysis.logs import COMPARE, FAMILIES, LogError
 from gaher.analysis.statistics import curve_intervals
-from gaher.io import write_text_atomic
+from gaher.atomic import write_text_atomic
 
 CURVE_KEYS = ["task", "level", "group", "method", "ga_seed", "polyak", "stop_at"]
 """The groups of a curve summary: one line of a figure each."""

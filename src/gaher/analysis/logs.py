@@ -7,7 +7,6 @@ it trained (task, seed, parameters) from its own run.json.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 from collections.abc import Iterable
@@ -19,8 +18,8 @@ import pandas as pd
 
 from gaher.analysis.metrics import to_threshold
 from gaher.config import SEARCHED_PARAMS
-from gaher.ga.population import GAError, check_file
 from gaher.param_sets import PARAM_SETS
+from gaher.records import TRAINED_STATUSES, RecordError, RunRecord, check_ga_file, read_json_object
 
 TAU_SWEEP = "tau_sweep"
 COMPARE = "compare"
@@ -52,7 +51,6 @@ has an empty cell, not a float NaN that turns every other count into '6.0'."""
 
 _VARIANT = re.compile(r"(?P<experiment>.+)-ga(?P<ga_seed>\d+)")
 _GA_DIR = re.compile(r"(?:^|/)ga/(?P<experiment>[^/]+)/(?P<task>[^/]+)/ga(?P<ga_seed>\d+)$")
-_USABLE = ("ok", "diverged")
 
 
 def with_int_columns(frame: pd.DataFrame) -> pd.DataFrame:
@@ -73,12 +71,9 @@ def run_dir(path: str | os.PathLike[str]) -> Path:
 def read_json(path: str | os.PathLike[str]) -> dict[str, Any]:
     """A JSON object from ``path``, or a LogError naming the file."""
     try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise LogError(f"cannot read {path}: {err}") from None
-    if not isinstance(data, dict):
-        raise LogError(f"{path} does not hold a JSON object")
-    return data
+        return read_json_object(path)
+    except RecordError as err:
+        raise LogError(str(err)) from None
 
 
 def parse_variant(variant: str) -> tuple[str, int | None]:
@@ -105,11 +100,13 @@ def _read_progress(directory: Path, record: dict[str, Any]) -> pd.DataFrame:
 
 
 def _run_row(directory: Path, family: str) -> tuple[dict[str, Any], pd.DataFrame]:
-    record = read_json(directory / "run.json")
-    status = record.get("status")
-    if status not in _USABLE:
-        raise LogError(f"{directory}: status {status!r}; a {family} run must be one of {_USABLE}")
-    config = record.get("config") or {}
+    try:
+        run = RunRecord.read(directory)
+    except RecordError as err:
+        raise LogError(str(err)) from None
+    if run.status not in TRAINED_STATUSES:
+        raise LogError(f"{directory}: status {run.status!r}; a {family} run must be one of {TRAINED_STATUSES}")
+    record, status, config = run.to_dict(), run.status, run.config
     variant = directory.parent.name
     method, ga_seed = parse_variant(variant) if family == COMPARE else (TAU_SWEEP, None)
     progress = _read_progress(directory, record)
@@ -160,8 +157,8 @@ def _ga_location(directory: Path) -> tuple[str, str, int]:
 
 def _read_assessed(path: Path) -> dict[str, Any]:
     try:
-        return check_file(read_json(path), "assessed", str(path))
-    except GAError as err:
+        return check_ga_file(read_json(path), "assessed", str(path))
+    except RecordError as err:
         raise LogError(str(err)) from None
 
 

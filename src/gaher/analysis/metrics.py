@@ -30,6 +30,6 @@ def to_threshold(epochs: Sequence[int], env_steps: Sequence[int], success: Seque
     return int(epochs[i]), int(env_steps[i])
 
 
-def reached(values: Sequence[float | None]) -> list[float]:
+def reached_values(values: Sequence[float | None]) -> list[float]:
     """The values of the runs that reached the threshold (None and NaN mean: never reached)."""
     return [float(v) for v in values if v is not None and not np.isnan(v)]

@@ -11,14 +11,13 @@ from collections.abc import Iterable
 
 import pandas as pd
 
-from gaher.analysis.tables import fmt_interval, fmt_number, tex_escape
+from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, tex_escape
 from gaher.param_sets import ORIGINAL
 from gaher.published import FOLLOWUP_CITATION, FOLLOWUP_EPOCHS, PAPER_CITATION, task_family
 
 EXPERIMENTS: tuple[str, ...] = ("polyak_gamma", "all")
 """The GA experiments: the paper's Figures 2-3 (polyak and gamma) and Figure 4 (all six)."""
 
-_NA = "n/a"
 
 
 def macro_name(*parts: str) -> str:
@@ -27,16 +26,8 @@ def macro_name(*parts: str) -> str:
     return "".join(w[0].upper() + w[1:] for w in words)
 
 
-def count_text(counts: Iterable[int]) -> str:
-    """'3' when every group has 3, '2 to 3' when they differ, 'n/a' with no groups."""
-    values = sorted(set(int(c) for c in counts))
-    if not values:
-        return _NA
-    return str(values[0]) if len(values) == 1 else f"{values[0]} to {values[-1]}"
-
-
 def _list_text(values: Iterable[object]) -> str:
-    return tex_escape(", ".join(str(v) for v in values)) or _NA
+    return tex_escape(", ".join(str(v) for v in values)) or NA
 
 
 def _method_macro(method: str) -> str:
@@ -51,7 +42,7 @@ def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: 
     thresholds = sorted(runs["stop_at"].dropna().unique())
     numbers = {
         "ScaleNote": tex_escape(scale_note),
-        "Threshold": ", ".join(fmt_number(t, 3) for t in thresholds) or _NA,
+        "Threshold": ", ".join(fmt_number(t, 3) for t in thresholds) or NA,
         "BootstrapResamples": str(n_resamples),
         "ConfidencePercent": fmt_number(100 * confidence, 1),
         "PaperCitation": tex_escape(PAPER_CITATION),
@@ -81,7 +72,7 @@ def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: 
             row = pooled[(pooled["task"] == by_family.get(family)) & (pooled["method"] == method)]
             name = _method_macro(method) + family
             if row.empty:
-                numbers["Epochs" + name], numbers["Reached" + name] = _NA, _NA
+                numbers["Epochs" + name], numbers["Reached" + name] = NA, NA
                 continue
             rec = row.iloc[0]
             numbers["Epochs" + name] = fmt_interval(rec["epochs_mean"], rec["epochs_low"], rec["epochs_high"], 1)

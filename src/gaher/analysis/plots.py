@@ -18,9 +18,9 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from gaher.analysis.numbers import count_text
-from gaher.analysis.tables import METHOD_LABELS, fmt_number
-from gaher.io import write_bytes_atomic
+from gaher.analysis.formatting import count_text, fmt_number
+from gaher.analysis.tables import METHOD_LABELS
+from gaher.atomic import write_bytes_atomic
 from gaher.param_sets import ORIGINAL, PARAM_SETS
 
 AXES: dict[str, str] = {"epochs": "epoch", "env_steps": "env_steps"}

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from gaher.analysis.metrics import reached_values
+
 
 @dataclass(frozen=True)
 class Interval:
@@ -67,3 +69,15 @@ def curve_intervals(curves: pd.DataFrame, keys: Sequence[str], seed: int, n_resa
                          "env_steps": float(at_epoch["env_steps"].mean()), "n": ci.n,
                          "mean": ci.mean, "low": ci.low, "high": ci.high, "confidence": confidence})
     return pd.DataFrame(rows, columns=[*keys, "epoch", "env_steps", "n", "mean", "low", "high", "confidence"])
+
+
+def threshold_intervals(frame: pd.DataFrame, seed: int, keys: Sequence[str], n_resamples: int = 2000,
+                        confidence: float = 0.95) -> tuple[Interval, Interval]:
+    """Mean epochs and env steps to the threshold over the runs of ``frame`` that reached it
+    (``epochs_to_threshold`` and ``env_steps_to_threshold``; NA = never), each with its bootstrap
+    interval from its own stream of ``rng_for(seed, *keys, 'epochs' | 'env_steps')``."""
+    return tuple(
+        bootstrap_mean_ci(reached_values(frame[column].to_numpy(dtype=float, na_value=np.nan)),
+                          rng_for(seed, *keys, what), n_resamples, confidence)
+        for column, what in (("epochs_to_threshold", "epochs"), ("env_steps_to_threshold", "env_steps"))
+    )

@@ -9,13 +9,12 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
-import numpy as np
 import pandas as pd
 
+from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, tex_escape
 from gaher.analysis.logs import with_int_columns
-from gaher.analysis.metrics import reached
-from gaher.analysis.statistics import bootstrap_mean_ci, rng_for
-from gaher.io import write_text_atomic
+from gaher.analysis.statistics import threshold_intervals
+from gaher.atomic import write_text_atomic
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import BASELINES_REPORTS, FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
 
@@ -37,7 +36,6 @@ PARAM_LABELS: dict[str, tuple[str, str]] = {
 }
 """Parameter -> (Markdown label, LaTeX label), in the order of the paper's Table 1."""
 
-_NA = "n/a"
 
 PARAMS_COLUMNS = ["experiment", "task", "ga_seed", "parameter", "searched", "original", "ga", "fitness",
                   "paper_original", "paper_ga"]
@@ -59,26 +57,6 @@ def write_csv(frame: pd.DataFrame, path: str | os.PathLike[str]) -> None:
     """Write ``frame`` as CSV atomically; floats at 10 significant digits (no 0.6999999999999998),
     so the text is a pure function of the frame and stable across platforms."""
     write_text_atomic(path, frame.to_csv(index=False, lineterminator="\n", float_format="%.10g"))
-
-
-def fmt_number(value: float, decimals: int) -> str:
-    """``value`` at ``decimals`` decimals, trailing zeros dropped ('0.880' -> '0.88'); NaN -> 'n/a'."""
-    if value is None or pd.isna(value):
-        return _NA
-    text = f"{value:.{decimals}f}"
-    return text.rstrip("0").rstrip(".") if "." in text else text
-
-
-def fmt_interval(mean: float, low: float, high: float, decimals: int) -> str:
-    """'12.6 [10.2, 15]': a mean and its interval; 'n/a' when there is no mean."""
-    if pd.isna(mean):
-        return _NA
-    return f"{fmt_number(mean, decimals)} [{fmt_number(low, decimals)}, {fmt_number(high, decimals)}]"
-
-
-def fmt_steps(value: float) -> str:
-    """Env steps with thousands separators ('12,500'); NaN -> 'n/a'."""
-    return _NA if pd.isna(value) else f"{value:,.0f}"
 
 
 def _unique_value(values: pd.Series, what: str) -> float:
@@ -114,7 +92,7 @@ def params_display(long: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
     (highest fitness, ties to the lowest GA seed), the median and range over GA runs, the paper's."""
     if long.empty:
         # A config without GA runs (e.g. config/hard_tasks.yaml): a table that says so, not a crash.
-        return pd.DataFrame([{c: ("no GA run in this config" if c == PARAMS_DISPLAY_COLUMNS[0] else _NA)
+        return pd.DataFrame([{c: ("no GA run in this config" if c == PARAMS_DISPLAY_COLUMNS[0] else NA)
                               for c in PARAMS_DISPLAY_COLUMNS}], columns=PARAMS_DISPLAY_COLUMNS)
     rows = []
     for (experiment, task), frame in long[long["searched"].astype(bool)].groupby(["experiment", "task"], sort=True):
@@ -139,11 +117,7 @@ def params_display(long: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
 
 def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFrame, seed: int,
                 n_resamples: int, confidence: float) -> dict:
-    epochs, steps = (
-        bootstrap_mean_ci(reached(frame[column].to_numpy(dtype=float, na_value=np.nan)),
-                          rng_for(seed, task, level, group, what), n_resamples, confidence)
-        for column, what in (("epochs_to_threshold", "epochs"), ("env_steps_to_threshold", "env_steps"))
-    )
+    epochs, steps = threshold_intervals(frame, seed, (task, level, group), n_resamples, confidence)
     followup = FOLLOWUP_EPOCHS.get(task_family(task))
     # The follow-up's GA-tuned mean stands beside both GA-found sets: ours and the paper's Table 1.
     followup_value = {ORIGINAL: followup[0], "all": followup[1], PAPER_TABLE1_SET: followup[1]}.get(method) \
@@ -191,12 +165,12 @@ def epochs_display(table: pd.DataFrame) -> pd.DataFrame:
             "Task": rec.task, "Parameters": METHOD_LABELS.get(rec.method, rec.method),
             "Reached": f"{rec.reached}/{rec.runs}",
             "Epochs to threshold": fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1),
-            "Env steps to threshold": (_NA if pd.isna(rec.env_steps_mean) else
+            "Env steps to threshold": (NA if pd.isna(rec.env_steps_mean) else
                                        f"{fmt_steps(rec.env_steps_mean)} [{fmt_steps(rec.env_steps_low)}, "
                                        f"{fmt_steps(rec.env_steps_high)}]"),
             "Follow-up (epochs)": fmt_number(rec.followup_epochs, 1),
             "baselines (Plappert et al. 2018)": rec.baselines_report if isinstance(rec.baselines_report, str)
-            and rec.baselines_report else _NA,
+            and rec.baselines_report else NA,
         })
     return pd.DataFrame(rows, columns=EPOCHS_DISPLAY_COLUMNS)
 
@@ -209,15 +183,6 @@ def render_markdown(frame: pd.DataFrame) -> str:
     lines = [line(frame.columns), line(["---"] * len(frame.columns))]
     lines.extend(line(row) for row in frame.itertuples(index=False))
     return "\n".join(lines) + "\n"
-
-
-_TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
-                "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
-
-
-def tex_escape(text: str) -> str:
-    """``text`` with LaTeX's special characters escaped, for use in running text or a cell."""
-    return "".join(_TEX_SPECIAL.get(ch, ch) for ch in str(text))
 
 
 def render_latex(frame: pd.DataFrame, raw_columns: Sequence[str] = ()) -> str:

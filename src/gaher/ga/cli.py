@@ -8,15 +8,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
+from gaher.atomic import dumps_json, write_json_atomic
 from gaher.ga.config import GAConfigError, load_ga_config
 from gaher.ga.fitness import cached_stub, check_cached_stub, run_outcome
 from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
 from gaher.ga.synthetic import SYNTHETIC_FITNESS, run_synthetic
-from gaher.io import dumps_json, write_json_atomic
 
 
 def _read_ga_file(path: str, kind: str) -> dict[str, Any]:
@@ -43,20 +44,27 @@ def _evaluate(args: argparse.Namespace) -> int:
         write_json_atomic(out / "run.json", cached_stub(ind))
         print(f"{ind['id']}: cached from {ind['cached_from']}, no training")
         return 0
-    from gaher.config import ConfigError, TrainConfig
-    from gaher.trainer import train  # the heavy import (torch, MuJoCo), only when training
-
     config = population["config"]
-    try:
-        cfg = TrainConfig.from_dict({**config["train"], **ind["params"], "seed": config["train_seed"]})
-    except ConfigError as err:
-        raise GAError(f"individual {ind['id']}: {err}") from None
-    try:
-        train(cfg, out)
-    except Exception as err:  # the trainer has written run.json with status 'error'
-        print(f"gaher ga evaluate: training of {ind['id']} in {out} failed: {err}", file=sys.stderr)
+    settings = {**config["train"], **ind["params"], "seed": config["train_seed"]}
+    # The training runs through the trainer's own entry point, so the GA never imports torch or MuJoCo.
+    command = [sys.executable, "-m", "gaher", "train", *train_flags(settings), "--out", str(out)]
+    done = subprocess.run(command, check=False)
+    if done.returncode != 0:
+        print(f"gaher ga evaluate: training of {ind['id']} in {out} failed (gaher train exit code "
+              f"{done.returncode})", file=sys.stderr)
         return 1
     return 0
+
+
+def train_flags(settings: dict[str, Any]) -> list[str]:
+    """`gaher train` options for a mapping of training options (None: the trainer's default)."""
+    flags = []
+    for name, value in settings.items():
+        if name == "stop":
+            flags += [] if value else ["--no-stop"]
+        elif value is not None:
+            flags += [f"--{name.replace('_', '-')}", *(map(str, value) if isinstance(value, list) else [str(value)])]
+    return flags
 
 
 def _assess(args: argparse.Namespace) -> int:

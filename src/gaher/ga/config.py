@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS, ConfigError, TrainConfig
+from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS
 from gaher.published import PAPER_TABLE1
 
 SCHEMES: tuple[str, ...] = ("generational", "steady_state")
@@ -152,11 +152,8 @@ def _train(cfg: dict[str, Any]) -> dict[str, Any]:
         raise GAConfigError(
             f"train: {', '.join(clash)} may not be set here: the GA sets the six parameters "
             "(searched ones decoded, others from `fixed`) and the seed (from `train_seed`)")
-    # Fail at init, not after hours of training: build the config the first evaluation will build.
-    try:
-        TrainConfig.from_dict({**train, **ORIGINAL_PARAMS, "seed": cfg["train_seed"]})
-    except ConfigError as err:
-        raise GAConfigError(f"train: {err}") from None
+    # The training options themselves are the trainer's to check (`gaher train`, and the workflow
+    # before any job): the GA only passes them on.
     return dict(train)
 
 

@@ -7,44 +7,40 @@ training crashed, and that must never happen here.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from pathlib import Path
 from typing import Any
 
 from gaher.ga.population import GAError, Outcome
+from gaher.records import RUN_JSON, RecordError, read_json_object
 
 
 def _is_count(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool) and value >= 1
 
 
-def _is_number(value: Any) -> bool:
+def _is_real(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def _same(a: Any, b: Any) -> bool:
     if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
         return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
-    if _is_number(a) and _is_number(b):
+    if _is_real(a) and _is_real(b):
         return math.isclose(a, b, rel_tol=0.0, abs_tol=1e-9)
     return bool(a == b)
 
 
 def read_run_json(run_dir: str | os.PathLike[str], individual_id: str) -> dict[str, Any]:
     """The parsed ``run_dir/run.json``, or a GAError that names the run and the individual."""
-    path = Path(run_dir) / "run.json"
+    path = Path(run_dir) / RUN_JSON
+    if not path.exists():
+        raise GAError(f"run {run_dir} (individual {individual_id}): no run.json; the training did not finish")
     try:
-        record = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise GAError(f"run {run_dir} (individual {individual_id}): no run.json; "
-                      "the training did not finish") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise GAError(f"run {run_dir} (individual {individual_id}): unreadable run.json: {err}") from None
-    if not isinstance(record, dict):
-        raise GAError(f"run {run_dir} (individual {individual_id}): run.json is not a JSON object")
-    return record
+        return read_json_object(path)
+    except RecordError as err:
+        raise GAError(f"run {run_dir} (individual {individual_id}): {err}") from None
 
 
 def fitness_of_run(record: dict[str, Any], never_reached: str, where: str) -> float:

@@ -2,7 +2,7 @@
 
 Everything here is a pure function of its input dict (plus the GA seed inside it): the random
 draws of generation g come from ``numpy.random.default_rng([seed, g])`` only, so re-running a
-step gives the same dict and, through :func:`gaher.io.dumps_json`, the byte-identical file.
+step gives the same dict and, through :func:`gaher.atomic.dumps_json`, the byte-identical file.
 The layout of the files is described in docs/ga.md.
 """
 
@@ -19,8 +19,9 @@ from gaher.config import SEARCHED_PARAMS
 from gaher.ga import operators as ops
 from gaher.ga.config import validate_ga_config
 from gaher.ga.encoding import Encoding, genome_from_str, genome_to_str
+from gaher.records import GA_FORMAT, RecordError, check_ga_file
 
-FORMAT = "gaher.ga/1"
+FORMAT = GA_FORMAT
 
 Outcome = dict[str, Any]
 """What one training (or synthetic evaluation) gave: status, fitness, epochs_to_threshold,
@@ -100,7 +101,7 @@ def _file(config: dict[str, Any], generation: int, individuals: list[dict[str, A
     }
 
 
-def rng_for(config: dict[str, Any], generation: int) -> np.random.Generator:
+def generation_rng(config: dict[str, Any], generation: int) -> np.random.Generator:
     """The one Generator that makes generation ``generation`` (GA seed and generation number)."""
     return np.random.default_rng([config["seed"], generation])
 
@@ -109,7 +110,7 @@ def initial_population(config: dict[str, Any]) -> dict[str, Any]:
     """Generation 0: ``population_size`` random genomes, all to evaluate."""
     cfg = validate_ga_config(config)
     encoding = Encoding.from_config(cfg)
-    genomes = ops.random_genomes(cfg["population_size"], encoding.length, rng_for(cfg, 0))
+    genomes = ops.random_genomes(cfg["population_size"], encoding.length, generation_rng(cfg, 0))
     individuals = [_individual(cfg, encoding, 0, i, g, "random", []) for i, g in enumerate(genomes)]
     return _file(cfg, 0, individuals, None, {})
 
@@ -117,10 +118,10 @@ def initial_population(config: dict[str, Any]) -> dict[str, Any]:
 def check_file(data: Any, kind: str, what: str) -> dict[str, Any]:
     """Refuse a file that is not a GA file of ``kind`` ('population' or 'assessed'), or one whose
     individuals' params or cache keys do not follow from their bits (a hand-edited file)."""
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise GAError(f"{what} is not a GA file (format {FORMAT!r} expected)")
-    if data.get("kind") != kind:
-        raise GAError(f"{what} has kind {data.get('kind')!r}; this step needs kind {kind!r}")
+    try:
+        check_ga_file(data, kind, what)
+    except RecordError as err:
+        raise GAError(str(err)) from None
     config = data.get("config")
     try:
         encoding = Encoding.from_config(config)
@@ -209,7 +210,7 @@ def breed(assessed: dict[str, Any]) -> dict[str, Any]:
         raise GAError(f"generation {data['generation']} is the last of {cfg['generations']} "
                       "(generations are numbered from 0); there is nothing to breed")
     encoding = Encoding.from_config(cfg)
-    rng = rng_for(cfg, generation)
+    rng = generation_rng(cfg, generation)
     members = data["population"]
     fitness = np.array([m["fitness"] for m in members], dtype=float)
     genomes = [genome_from_str(m["bits"]) for m in members]

@@ -13,9 +13,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from gaher.atomic import write_json_atomic
 from gaher.ga.config import validate_ga_config
 from gaher.ga.population import Outcome, assess, best_individual, breed, initial_population
-from gaher.io import write_json_atomic
 
 
 def synthetic_distance(params: dict[str, float], config: dict[str, Any]) -> float:

@@ -16,10 +16,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from gaher.atomic import write_json_atomic, write_text_atomic
 from gaher.config import ORIGINAL_PARAMS
 from gaher.ga.synthetic import run_synthetic
-from gaher.io import write_json_atomic, write_text_atomic
 from gaher.param_sets import PARAM_SETS
+from gaher.records import RunRecord
+from gaher.trainer import progress_csv
 
 REPO = Path(__file__).resolve().parents[3]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
@@ -71,19 +73,17 @@ def write_run(directory: Path, task: str, seed: int, params: dict[str, float], s
               stop_at: float, steps_per_epoch: int = 1000) -> None:
     """progress.csv and run.json of one run that trained every epoch (as the workflow's --no-stop)."""
     success = curve(speed, epochs)
-    lines = ["epoch,env_steps,episodes,updates,wall_s,test/success_rate,train/success_rate,test/mean_Q,"
-             "train/critic_loss,train/actor_loss"]
-    lines += [f"{e},{e * steps_per_epoch},{e * 20},{e * 40},{e * 1.5},{s!r},{s!r},-1.0,0.1,0.2"
-              for e, s in enumerate(success, start=1)]
-    write_text_atomic(directory / "progress.csv", "\n".join(lines) + "\n")
+    rows = [{"epoch": e, "env_steps": e * steps_per_epoch, "episodes": e * 20, "updates": e * 40, "wall_s": e * 1.5,
+             "test/success_rate": s, "train/success_rate": s, "test/mean_Q": -1.0, "train/critic_loss": 0.1,
+             "train/actor_loss": 0.2} for e, s in enumerate(success, start=1)]
+    write_text_atomic(directory / "progress.csv", progress_csv(rows))
     reached = next((e for e, s in enumerate(success, start=1) if s >= stop_at), None)
-    write_json_atomic(directory / "run.json", {
-        "status": "ok", "epochs_to_threshold": reached,
-        "env_steps_to_threshold": None if reached is None else reached * steps_per_epoch,
-        "epochs_run": epochs, "final_test_success": success[-1], "best_test_success": max(success),
-        "stop_at": stop_at, "message": "",
-        "config": {"task": task, "seed": seed, "epochs": epochs, "workers": 1, "stop_at": stop_at, **params},
-    })
+    RunRecord(
+        config={"task": task, "seed": seed, "epochs": epochs, "workers": 1, "stop_at": stop_at, **params},
+        stop_at=stop_at, epochs_to_threshold=reached,
+        env_steps_to_threshold=None if reached is None else reached * steps_per_epoch, epochs_run=epochs,
+        final_test_success=success[-1], best_test_success=max(success),
+    ).write(directory)
 
 
 def _parts(run_json: str) -> tuple[str, str, int]:

@@ -1,4 +1,4 @@
-"""Atomic writes (gaher.io), which the GA and the trainer share."""
+"""Atomic writes (gaher.atomic), which the trainer, the GA and the analysis share."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import os
 
 import pytest
 
-from gaher.io import dumps_json, write_json_atomic, write_text_atomic
+from gaher.atomic import dumps_json, write_json_atomic, write_text_atomic
 
 
 def test_write_text_atomic_replaces_and_leaves_no_temporary(tmp_path):
