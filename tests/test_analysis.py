@@ -11,10 +11,12 @@ import pandas as pd
 import pytest
 
 from gaher.analysis import cli, formatting, logs, metrics, numbers, statistics, tables
-from gaher.atomic import write_json_atomic, write_text_atomic
+from gaher.atomic import write_text_atomic
 from gaher.config import ORIGINAL_PARAMS
 from gaher.ga.synthetic import run_synthetic
-from gaher.published import FOLLOWUP_EPOCHS, PAPER_TABLE1
+from gaher.published import PAPER_TABLE1
+from gaher.records import RunRecord
+from gaher.trainer import progress_csv
 
 TASK = "FetchPush-v4"
 STEPS = 500  # env steps per epoch of the hand-made runs
@@ -32,16 +34,14 @@ CURVES = {
 
 def write_run(directory: Path, seed: int, success: list[float], params: dict[str, float],
               epochs_to_threshold: int | None, stop_at: float = 0.85) -> None:
-    rows = ["epoch,env_steps,episodes,updates,wall_s,test/success_rate,train/success_rate,test/mean_Q,"
-            "train/critic_loss,train/actor_loss"]
-    rows += [f"{e},{e * STEPS},{e * 10},{e * 40},{e},{s!r},0.0,-1.0,0.1,0.1" for e, s in enumerate(success, 1)]
-    write_text_atomic(directory / "progress.csv", "\n".join(rows) + "\n")
-    write_json_atomic(directory / "run.json", {
-        "status": "ok", "stop_at": stop_at, "epochs_to_threshold": epochs_to_threshold,
-        "env_steps_to_threshold": None if epochs_to_threshold is None else epochs_to_threshold * STEPS,
-        "epochs_run": len(success),
-        "config": {"task": TASK, "seed": seed, "epochs": len(success), "workers": 1, **params},
-    })
+    rows = [{"epoch": e, "env_steps": e * STEPS, "episodes": e * 10, "updates": e * 40, "wall_s": float(e),
+             "test/success_rate": s, "train/success_rate": 0.0, "test/mean_Q": -1.0, "train/critic_loss": 0.1,
+             "train/actor_loss": 0.1} for e, s in enumerate(success, 1)]
+    write_text_atomic(directory / "progress.csv", progress_csv(rows))
+    RunRecord(config={"task": TASK, "seed": seed, "epochs": len(success), "workers": 1, **params}, stop_at=stop_at,
+              epochs_to_threshold=epochs_to_threshold,
+              env_steps_to_threshold=None if epochs_to_threshold is None else epochs_to_threshold * STEPS,
+              epochs_run=len(success)).write(directory)
 
 
 def first_reach(success: list[float]) -> int | None:
@@ -182,8 +182,10 @@ def test_epochs_table_means_over_the_runs_that_reached(compare_runs):
     assert pooled.loc["all", ["epochs_mean", "epochs_low", "epochs_high"]].tolist() == [1.5, 1.0, 2.0]
     # polyak_gamma: its two GA runs pooled, epochs 1 and 4.
     assert pooled.loc["polyak_gamma", ["ga_runs", "runs", "reached", "epochs_mean"]].tolist() == [2, 2, 2, 2.5]
-    assert pooled.loc["original", "followup_epochs"] == FOLLOWUP_EPOCHS["FetchPush"][0]
-    assert pooled.loc["all", "followup_epochs"] == FOLLOWUP_EPOCHS["FetchPush"][1]
+    # The follow-up's FetchPush means as published (default 27.6, GA-tuned 12.6), typed from the source
+    # so that a wrong constant or a swapped column fails.
+    assert pooled.loc["original", "followup_epochs"] == 27.6
+    assert pooled.loc["all", "followup_epochs"] == 12.6
     assert pd.isna(pooled.loc["polyak_gamma", "followup_epochs"])
     variants = table[table["level"] == "variant"].set_index("group")
     assert variants.loc["polyak_gamma-ga1", ["runs", "reached", "epochs_mean"]].tolist() == [1, 1, 4.0]
@@ -200,7 +202,11 @@ def test_params_table_puts_ours_beside_the_papers(compare_runs, ga_dir):
     long = tables.params_table(best, runs)
     record = json.loads((ga_dir / "best.json").read_text())
     by_param = long.set_index("parameter")
-    for name, (paper_original, paper_ga) in PAPER_TABLE1.items():
+    # The paper's Table 1 as printed (original -> GA), typed from the paper, not read from PAPER_TABLE1.
+    printed = {"gamma": (0.98, 0.88), "polyak": (0.95, 0.184), "q_lr": (0.001, 0.001), "pi_lr": (0.001, 0.001),
+               "random_eps": (0.3, 0.055), "noise_eps": (0.2, 0.774)}
+    assert set(printed) == set(PAPER_TABLE1)
+    for name, (paper_original, paper_ga) in printed.items():
         assert by_param.loc[name, "original"] == ORIGINAL_PARAMS[name]
         assert by_param.loc[name, "ga"] == record["params"][name]
         assert (by_param.loc[name, "paper_original"], by_param.loc[name, "paper_ga"]) == (paper_original, paper_ga)

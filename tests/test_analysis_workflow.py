@@ -53,6 +53,8 @@ def test_reference_config_regenerates_everything_from_raw_logs(tmp_path):
         assert (results / rel).read_bytes().startswith(magic), rel
     if LATEX:
         assert (results / "paper/report.pdf").read_bytes().startswith(b"%PDF-")
+    else:
+        assert not (results / "paper/report.pdf").exists()
     epochs = (results / "tables/table_epochs.md").read_text()
     assert "original (baselines)" in epochs and "GA over all six" in epochs
     assert "paper's Table 1 (GA-found)" in epochs

@@ -132,7 +132,7 @@ def test_lint_finds_nothing_but_the_documented_conda_notice(tmp_path):
 
 def test_the_paper_config_is_valid(tmp_path):
     # Parsing alone runs every check (schema, tasks, seeds, each GA run's config); the full
-    # DAG of 16,603 jobs takes a minute, see the slow test below.
+    # DAG takes a minute, see the slow test below.
     wf = copy_workflow(tmp_path)
     result = _snakemake(wf, "--list-rules", "--configfile", "config/paper.yaml")
     assert result.returncode == 0, result.stderr[-3000:]
@@ -232,13 +232,14 @@ def _check_ga_run(results: Path, experiment: str, task: str, ga_seed: int, gener
             else:
                 assert record["status"] == "cached"
                 assert not (run / "progress.csv").exists()
-        for log in (results / "logs" / "ga" / experiment / task / f"ga{ga_seed}").glob(f"runs/gen{g:03d}/*.log"):
-            assert log.is_file()
+        job_logs = list((results / "logs" / "ga" / experiment / task / f"ga{ga_seed}").glob(f"runs/gen{g:03d}/*.log"))
+        assert len(job_logs) == population, f"generation {g}: {len(job_logs)} job logs for {population} individuals"
     assert trained >= population, "generation 0 trains every individual"
     best = json.loads((ga_dir / "best.json").read_text())
     assert set(best["params"]) == {"polyak", "gamma", "q_lr", "pi_lr", "random_eps", "noise_eps"}
 
 
+@pytest.mark.slow
 def test_tiny_config_end_to_end(tmp_path):
     wf = copy_workflow(tmp_path)
     start = time.monotonic()
@@ -373,6 +374,7 @@ def _wait(predicate, timeout: float, what: str, proc: subprocess.Popen | None = 
     raise AssertionError(f"timed out waiting for {what}")
 
 
+@pytest.mark.slow
 def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
     wf = copy_workflow(tmp_path)
     cfg = _tiny()

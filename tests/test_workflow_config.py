@@ -40,3 +40,26 @@ def test_the_shipped_configs_are_valid(name):
     done = subprocess.run([sys.executable, "-m", "gaher", "config", f"config/{name}"], cwd=REPO,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
+
+
+def test_the_schema_train_settings_are_trainconfig_fields_with_its_defaults():
+    import dataclasses
+
+    import yaml
+
+    from gaher.config import SEARCHED_PARAMS, TrainConfig
+
+    schema = yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    settings = schema["$defs"]["train_settings"]["properties"]
+    defaults = schema["properties"]["train"]["properties"]
+    fields = {f.name: f.default for f in dataclasses.fields(TrainConfig)}
+    assert set(settings) == set(defaults)
+    assert set(settings) <= set(fields), sorted(set(settings) - set(fields))
+    for name in settings:
+        expected = list(fields[name]) if isinstance(fields[name], tuple) else fields[name]
+        assert defaults[name]["default"] == expected, name
+    # What the workflow does not expose is set per run (task, seed, stop, the six parameters) or
+    # fixed at baselines' values (the rest); a new TrainConfig field must be placed in one of these.
+    per_run = {"task", "seed", "stop", *SEARCHED_PARAMS}
+    fixed = {"action_l2", "clip_obs", "norm_eps", "norm_clip"}
+    assert set(fields) - set(settings) == per_run | fixed

@@ -10,21 +10,6 @@ from pathlib import Path
 
 from gaher.config import SEARCHED_PARAMS, ConfigError, TrainConfig
 
-_HELP = {
-    "polyak": "target <- polyak*target + (1-polyak)*main, once per cycle [0, 1]",
-    "gamma": "discount factor [0, 1]",
-    "q_lr": "critic learning rate [0, 1]",
-    "pi_lr": "actor learning rate [0, 1]",
-    "random_eps": "probability of a uniformly random action [0, 1]",
-    "noise_eps": "std of Gaussian action noise, as a fraction of max_u [0, 1]",
-    "workers": "baselines MPI workers reproduced in-process (episodes and batch scale by it)",
-    "n_cycles": "cycles per epoch (default: the task's baselines value, FetchReach 10, else 50)",
-    "stop_at": "success threshold for epochs_to_threshold and the stop rule",
-    "hidden": "hidden layer sizes",
-    "precision": "matrix products of the hidden layers in fp32 (baselines) or bf16",
-    "threads": "torch threads",
-}
-
 
 def _train_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -38,18 +23,16 @@ def _train_parser() -> argparse.ArgumentParser:
         help="JSON file whose 'params' mapping (or top level) sets searched parameters, e.g. a GA best.json; "
         "explicit flags on the command line take precedence",
     )
-    defaults = TrainConfig()
-    for field in dataclasses.fields(TrainConfig):
-        if field.name == "stop":
+    for option in dataclasses.fields(TrainConfig):
+        if option.name == "stop":  # --no-stop above
             continue
-        flag = "--" + field.name.replace("_", "-")
-        default = getattr(defaults, field.name)
-        if field.name == "hidden":
-            parser.add_argument(flag, type=int, nargs="+", default=list(default), help=_HELP[field.name])
-        elif field.name == "n_cycles":
-            parser.add_argument(flag, type=int, default=None, help=_HELP[field.name])
+        flag, text = "--" + option.name.replace("_", "-"), option.metadata["help"]
+        if option.name == "hidden":
+            parser.add_argument(flag, type=int, nargs="+", default=list(option.default), help=text)
+        elif option.name == "n_cycles":
+            parser.add_argument(flag, type=int, default=None, help=text)
         else:
-            parser.add_argument(flag, type=type(default), default=default, help=_HELP.get(field.name, field.name))
+            parser.add_argument(flag, type=type(option.default), default=option.default, help=text)
     return parser
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 SEARCHED_PARAMS: tuple[str, ...] = ("polyak", "gamma", "q_lr", "pi_lr", "random_eps", "noise_eps")
@@ -29,45 +29,51 @@ class ConfigError(ValueError):
     """A training option is outside its allowed range; the message names it."""
 
 
+def _option(default: Any, help: str) -> Any:
+    """A TrainConfig field with its one description: `gaher train --help` and the docs read it."""
+    return field(default=default, metadata={"help": help})
+
+
 @dataclass(frozen=True)
 class TrainConfig:
-    """One DDPG+HER training run. Defaults are baselines HER's (Plappert et al. 2018)."""
+    """One DDPG+HER training run. Defaults are baselines HER's (Plappert et al. 2018).
 
-    task: str = "FetchReach-v4"
-    seed: int = 0
-    # Number of baselines MPI workers reproduced in one process: W x rollout_batch_size
-    # episodes per cycle, and each update on W x batch_size samples.
-    workers: int = 1
-    epochs: int = 50
-    # Success threshold: epochs_to_threshold is the first epoch whose test success is >= stop_at.
-    stop_at: float = 0.85
-    # End training at that epoch (the paper's fitness needs no more); False trains all epochs.
-    stop: bool = True
-    # The six searched parameters.
-    polyak: float = 0.95
-    gamma: float = 0.98
-    q_lr: float = 0.001
-    pi_lr: float = 0.001
-    random_eps: float = 0.3
-    noise_eps: float = 0.2
-    # Fixed parameters. n_cycles None means the task's baselines default (FetchReach 10, else 50).
-    n_cycles: int | None = None
-    n_batches: int = 40
-    batch_size: int = 256
-    rollout_batch_size: int = 2
-    n_test_rollouts: int = 10
-    replay_k: int = 4
-    hidden: tuple[int, ...] = (256, 256, 256)
-    buffer_size: int = 1_000_000
-    action_l2: float = 1.0
-    clip_obs: float = 200.0
-    norm_eps: float = 0.01
-    norm_clip: float = 5.0
-    # Matrix products of the wide hidden layers in fp32 (baselines) or bf16 (faster on CPUs
-    # with AMX/AVX512-BF16; weights, gradients of thin layers and Adam stay fp32).
-    precision: str = "fp32"
-    # Execution (not part of the algorithm): torch threads.
-    threads: int = 1
+    Each field's ``metadata["help"]`` is its documentation, shown by ``gaher train --help``.
+    """
+
+    task: str = _option("FetchReach-v4", "task of gaher.tasks.TASKS")
+    seed: int = _option(0, "seed of every random choice of the run (envs, exploration, replay, init), >= 0")
+    workers: int = _option(1, "baselines MPI workers reproduced in one process: W x rollout_batch_size episodes "
+                              "per cycle, each update on W x batch_size samples (the paper: 4), >= 1")
+    epochs: int = _option(50, "epochs at most, >= 1")
+    stop_at: float = _option(0.85, "success threshold: epochs_to_threshold is the first epoch whose test "
+                                   "success is >= stop_at, [0, 1]")
+    stop: bool = _option(True, "end training at that epoch (the paper's fitness needs no more); "
+                               "`gaher train --no-stop` trains every epoch")
+    polyak: float = _option(0.95, "target <- polyak * target + (1 - polyak) * main, once per cycle, [0, 1]")
+    gamma: float = _option(0.98, "discount factor, [0, 1]")
+    q_lr: float = _option(0.001, "critic learning rate, [0, 1]")
+    pi_lr: float = _option(0.001, "actor learning rate, [0, 1]")
+    random_eps: float = _option(0.3, "probability of a uniformly random action, [0, 1]")
+    noise_eps: float = _option(0.2, "std of the Gaussian action noise, as a fraction of max_u, [0, 1]")
+    n_cycles: int | None = _option(None, "cycles per epoch; default: the task's baselines value (FetchReach 10, "
+                                         "else 50), >= 1")
+    n_batches: int = _option(40, "gradient updates per cycle, >= 1")
+    batch_size: int = _option(256, "transitions per update and worker, >= 1")
+    rollout_batch_size: int = _option(2, "episodes per cycle and worker, >= 1")
+    n_test_rollouts: int = _option(10, "deterministic test episodes per epoch, per worker and rollout, >= 1")
+    replay_k: int = _option(4, "HER future relabelling ratio: a goal is relabelled with probability "
+                               "1 - 1/(1+k), >= 0 (0: no HER)")
+    hidden: tuple[int, ...] = _option((256, 256, 256), "hidden layer sizes of actor and critic, each >= 1")
+    buffer_size: int = _option(1_000_000, "replay buffer size in transitions, per worker, >= 1")
+    action_l2: float = _option(1.0, "weight of the actor's action penalty mean((pi / max_u)^2), >= 0")
+    clip_obs: float = _option(200.0, "observations and goals clipped to [-clip_obs, clip_obs] before "
+                                     "normalising, >= 0")
+    norm_eps: float = _option(0.01, "floor of the normaliser's std, >= 0")
+    norm_clip: float = _option(5.0, "normalised inputs clipped to [-norm_clip, norm_clip], >= 0")
+    precision: str = _option("fp32", "matrix products of the wide hidden layers in fp32 (baselines) or bf16 "
+                                     "(faster on CPUs with AMX/AVX512-BF16; a numerical deviation)")
+    threads: int = _option(1, "torch threads (execution only, not part of the algorithm), >= 1")
 
     def __post_init__(self) -> None:
         for name in SEARCHED_PARAMS:
