@@ -162,7 +162,7 @@ def test_init_refuses_a_bad_config(tmp_path, capsys):
 
 def test_run_synthetic_writes_the_same_files_as_the_steps(tmp_path, capsys):
     (tmp_path / "ga.yaml").write_text("population_size: 4\ngenerations: 2\nsearched: [polyak]\n")
-    assert main(["run", "--config", str(tmp_path / "ga.yaml"), "--fitness", "synthetic",
+    assert main(["run", "--config", str(tmp_path / "ga.yaml"), "--fitness", "synthetic-distance",
                  "--out", str(tmp_path / "out")]) == 0
     names = sorted(p.name for p in (tmp_path / "out").iterdir())
     assert names == ["best.json", "gen000.assessed.json", "gen000.json", "gen001.assessed.json", "gen001.json"]

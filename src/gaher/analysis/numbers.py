@@ -11,8 +11,8 @@ from collections.abc import Iterable
 
 import pandas as pd
 
-from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, tex_escape
-from gaher.param_sets import ORIGINAL
+from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, fmt_steps, tex_escape
+from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import FOLLOWUP_CITATION, FOLLOWUP_EPOCHS, PAPER_CITATION, task_family
 
 EXPERIMENTS: tuple[str, ...] = ("polyak_gamma", "all")
@@ -31,7 +31,9 @@ def _list_text(values: Iterable[object]) -> str:
 
 
 def _method_macro(method: str) -> str:
-    return "Original" if method == ORIGINAL else macro_name("GA", method)
+    if method == ORIGINAL:
+        return "Original"
+    return "PaperTableOne" if method == PAPER_TABLE1_SET else macro_name("GA", method)
 
 
 def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: pd.DataFrame,
@@ -68,15 +70,18 @@ def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: 
     for family, (followup_original, followup_ga) in FOLLOWUP_EPOCHS.items():
         numbers[macro_name("Followup original", family)] = fmt_number(followup_original, 1)
         numbers[macro_name("Followup GA", family)] = fmt_number(followup_ga, 1)
-        for method in (ORIGINAL, *EXPERIMENTS):
+        for method in (ORIGINAL, PAPER_TABLE1_SET, *EXPERIMENTS):
             row = pooled[(pooled["task"] == by_family.get(family)) & (pooled["method"] == method)]
             name = _method_macro(method) + family
             if row.empty:
-                numbers["Epochs" + name], numbers["Reached" + name] = NA, NA
+                numbers["Epochs" + name] = numbers["Reached" + name] = numbers["Steps" + name] = NA
                 continue
             rec = row.iloc[0]
             numbers["Epochs" + name] = fmt_interval(rec["epochs_mean"], rec["epochs_low"], rec["epochs_high"], 1)
             numbers["Reached" + name] = f"{rec['reached']}/{rec['runs']}"
+            numbers["Steps" + name] = (NA if pd.isna(rec["env_steps_mean"]) else
+                                       f"{fmt_steps(rec['env_steps_mean'])} [{fmt_steps(rec['env_steps_low'])}, "
+                                       f"{fmt_steps(rec['env_steps_high'])}]")
     return numbers
 
 

@@ -27,9 +27,8 @@ def synthetic_distance(params: dict[str, float], config: dict[str, Any]) -> floa
 
 SYNTHETIC_FITNESS: dict[str, Callable[[dict[str, float], dict[str, Any]], float]] = {
     "synthetic-distance": synthetic_distance,
-    "synthetic": synthetic_distance,
 }
-"""Synthetic fitness functions by name ('synthetic' is short for 'synthetic-distance')."""
+"""Synthetic fitness functions by name."""
 
 
 def synthetic_outcome(individual: dict[str, Any], config: dict[str, Any], name: str) -> Outcome:
