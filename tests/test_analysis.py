@@ -290,3 +290,14 @@ def test_cli_reports_bad_input_with_exit_code_2(tmp_path, capsys):
                      "--runs-out", str(tmp_path / "r.csv"), "--curves-out", str(tmp_path / "c.csv")])
     assert code == 2
     assert f"{tmp_path / 'missing' / 'run.json'} does not exist" in capsys.readouterr().err
+
+
+def test_params_table_without_ga_runs_says_so():
+    # A config without GA experiments (config/hard_tasks.yaml): an empty best table used to crash
+    # with a bare KeyError: 'experiment'.
+    empty_best = pd.DataFrame(columns=list(logs.GA_BEST_COLUMNS))
+    empty_runs = pd.DataFrame(columns=list(logs.RUN_COLUMNS))
+    long = tables.params_table(empty_best, empty_runs)
+    shown = tables.params_display(long)
+    assert shown.iloc[0, 0] == "no GA run in this config" and len(shown) == 1
+    assert "no GA run in this config" in tables.render_markdown(shown)

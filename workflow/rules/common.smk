@@ -21,8 +21,11 @@ import re
 import shutil
 from pathlib import Path
 
-from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS, ConfigError, TrainConfig
+from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
+from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN
+from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS
+from gaher.layout import RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN, ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
 from gaher.tasks import TASKS
 
@@ -34,15 +37,15 @@ class WorkflowConfigError(ValueError):
 R = config["results_dir"].rstrip("/")
 ANALYSIS = config["analysis"]
 
-# experiment wildcard -> its config block, and what its GA searches.
-GA_EXPERIMENTS = {"polyak_gamma": "ga_polyak_gamma", "all": "ga_all"}
-GA_SEARCHED = {"polyak_gamma": ["polyak", "gamma"], "all": list(SEARCHED_PARAMS)}
+# experiment wildcard -> its config block, and what its GA searches (gaher.layout).
+GA_EXPERIMENTS = dict(GA_CONFIG_BLOCKS)
+GA_SEARCHED = {experiment: list(searched) for experiment, searched in LAYOUT_GA_EXPERIMENTS.items()}
 
-# Output path patterns, relative to R; logs and benchmarks mirror them under R/logs, R/benchmarks.
-GA_REL = "ga/{experiment}/{task}/ga{ga_seed}"
-TAU_SWEEP_REL = "runs/tau_sweep/{task}/polyak{polyak}/seed{seed}"
-COMPARE_SET_REL = "runs/compare/{task}/{param_set}/seed{seed}"
-COMPARE_GA_REL = "runs/compare/{task}/{experiment}-ga{ga_seed}/seed{seed}"
+# Output path patterns (gaher.layout), relative to R; logs and benchmarks mirror them under R/logs, R/benchmarks.
+GA_REL = GA_RUN
+TAU_SWEEP_REL = TAU_SWEEP_RUN
+COMPARE_SET_REL = COMPARE_SET_RUN
+COMPARE_GA_REL = COMPARE_GA_RUN
 
 
 def res(*parts):
@@ -172,16 +175,12 @@ if config["compare"]["enabled"]:
 # ---------------------------------------------------------------- helpers for rules and analysis
 
 
-def polyak_str(value):
-    return f"{value:.2f}"
-
-
 def tau_sweep_tasks():
     return list(config["tau_sweep"]["tasks"]) if config["tau_sweep"]["enabled"] else []
 
 
 def tau_sweep_polyaks():
-    return [polyak_str(p) for p in config["tau_sweep"]["polyaks"]]
+    return [polyak_dir(p) for p in config["tau_sweep"]["polyaks"]]
 
 
 def tau_sweep_runs():
@@ -262,11 +261,11 @@ def compare_variants(task):
     if task not in compare_tasks():
         return []
     return list(config["compare"]["param_sets"]) + [
-        f"{experiment}-ga{seed}" for experiment, runs in GA_RUNS.items() for run_task, seed in runs if run_task == task]
+        ga_variant(experiment, seed) for experiment, runs in GA_RUNS.items() for run_task, seed in runs if run_task == task]
 
 
 def compare_run(task, variant, seed):
-    return res(f"runs/compare/{task}/{variant}/seed{seed}/run.json")
+    return res(COMPARE_RUN.format(task=task, variant=variant, seed=seed), "run.json")
 
 
 def compare_runs(task):
@@ -356,7 +355,6 @@ STEP_MEM_MB = config["resources"]["ga_step"]["mem_mb"]
 
 # ---------------------------------------------------------------- analysis (aggregate, plots, paper)
 
-RUN_FAMILIES = ("tau_sweep", "compare")
 TABLE_NAMES = ("table_params", "table_epochs")
 TABLE_FORMATS = ("csv", "md", "tex")
 FIGURE_AXES = ("epochs", "env_steps")
@@ -386,7 +384,7 @@ def ga_runs_all():
 
 def family_runs(family):
     """run.json of every run of the family: the sweep's, or every compare variant x seed."""
-    if family == "tau_sweep":
+    if family == TAU_SWEEP:
         return tau_sweep_runs()
     return [path for task in compare_tasks() for path in compare_runs(task)]
 

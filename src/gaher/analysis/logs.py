@@ -8,7 +8,6 @@ it trained (task, seed, parameters) from its own run.json.
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -16,15 +15,15 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from gaher import layout
 from gaher.analysis.metrics import to_threshold
 from gaher.config import SEARCHED_PARAMS
+from gaher.layout import COMPARE, RUN_FAMILIES, TAU_SWEEP
 from gaher.param_sets import PARAM_SETS
 from gaher.records import TRAINED_STATUSES, RecordError, RunRecord, check_ga_file, read_json_object
 
-TAU_SWEEP = "tau_sweep"
-COMPARE = "compare"
-FAMILIES: tuple[str, ...] = (TAU_SWEEP, COMPARE)
-"""Run families: runs/tau_sweep/{task}/polyak{p}/seed{s}/ and runs/compare/{task}/{variant}/seed{s}/."""
+FAMILIES: tuple[str, ...] = RUN_FAMILIES
+"""Run families (gaher.layout): the polyak sweep and the comparison."""
 
 
 RUN_COLUMNS: tuple[str, ...] = (
@@ -49,8 +48,6 @@ INT_COLUMNS: tuple[str, ...] = (
 """Integer columns of the tidy tables; nullable (Int64), so a run that never reached the threshold
 has an empty cell, not a float NaN that turns every other count into '6.0'."""
 
-_VARIANT = re.compile(r"(?P<experiment>.+)-ga(?P<ga_seed>\d+)")
-_GA_DIR = re.compile(r"(?:^|/)ga/(?P<experiment>[^/]+)/(?P<task>[^/]+)/ga(?P<ga_seed>\d+)$")
 
 
 def with_int_columns(frame: pd.DataFrame) -> pd.DataFrame:
@@ -78,13 +75,10 @@ def read_json(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 def parse_variant(variant: str) -> tuple[str, int | None]:
     """A named parameter set -> (its name, None), e.g. 'original'; 'polyak_gamma-ga3' -> ('polyak_gamma', 3)."""
-    if variant in PARAM_SETS:
-        return variant, None
-    match = _VARIANT.fullmatch(variant)
-    if match is None:
-        raise LogError(f"compare variant {variant!r} is neither a parameter set ({', '.join(PARAM_SETS)}) "
-                       "nor '<experiment>-ga<seed>'")
-    return match["experiment"], int(match["ga_seed"])
+    try:
+        return layout.parse_variant(variant, tuple(PARAM_SETS))
+    except layout.LayoutError as err:
+        raise LogError(str(err)) from None
 
 
 def _read_progress(directory: Path, record: dict[str, Any]) -> pd.DataFrame:
@@ -107,7 +101,11 @@ def _run_row(directory: Path, family: str) -> tuple[dict[str, Any], pd.DataFrame
     if run.status not in TRAINED_STATUSES:
         raise LogError(f"{directory}: status {run.status!r}; a {family} run must be one of {TRAINED_STATUSES}")
     record, status, config = run.to_dict(), run.status, run.config
-    variant = directory.parent.name
+    try:
+        where = layout.parse_run(directory, family)
+    except layout.LayoutError as err:
+        raise LogError(str(err)) from None
+    variant = where.get("variant", f"polyak{where.get('polyak')}")
     method, ga_seed = parse_variant(variant) if family == COMPARE else (TAU_SWEEP, None)
     progress = _read_progress(directory, record)
     stop_at = float(record["stop_at"])
@@ -149,10 +147,10 @@ def load_runs(paths: Iterable[str | os.PathLike[str]], family: str) -> tuple[pd.
 
 
 def _ga_location(directory: Path) -> tuple[str, str, int]:
-    match = _GA_DIR.search(directory.as_posix())
-    if match is None:
-        raise LogError(f"{directory} is not a GA run directory .../ga/<experiment>/<task>/ga<seed>")
-    return match["experiment"], match["task"], int(match["ga_seed"])
+    try:
+        return layout.parse_ga_run(directory)
+    except layout.LayoutError as err:
+        raise LogError(str(err)) from None
 
 
 def _read_assessed(path: Path) -> dict[str, Any]:

@@ -12,11 +12,12 @@ from collections.abc import Iterable
 import pandas as pd
 
 from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, fmt_steps, tex_escape
+from gaher.layout import GA_EXPERIMENTS
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import FOLLOWUP_CITATION, FOLLOWUP_EPOCHS, PAPER_CITATION, task_family
 
-EXPERIMENTS: tuple[str, ...] = ("polyak_gamma", "all")
-"""The GA experiments: the paper's Figures 2-3 (polyak and gamma) and Figure 4 (all six)."""
+EXPERIMENTS: tuple[str, ...] = tuple(GA_EXPERIMENTS)
+"""The GA experiments (gaher.layout): the paper's Figures 2-3 (polyak and gamma) and Figure 4 (all six)."""
 
 
 

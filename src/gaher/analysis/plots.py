@@ -21,6 +21,7 @@ from matplotlib.ticker import MaxNLocator
 from gaher.analysis.formatting import count_text, fmt_number
 from gaher.analysis.tables import METHOD_LABELS
 from gaher.atomic import write_bytes_atomic
+from gaher.layout import ALL_SIX, POLYAK_GAMMA
 from gaher.param_sets import ORIGINAL, PARAM_SETS
 
 AXES: dict[str, str] = {"epochs": "epoch", "env_steps": "env_steps"}
@@ -123,7 +124,7 @@ def _compare_tasks(summary: pd.DataFrame, experiment: str) -> list[str]:
 
 
 def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
-                      experiment: str = "polyak_gamma") -> Figure:
+                      experiment: str = POLYAK_GAMMA) -> Figure:
     """The paper's Figures 2-3, one row per task: (a) each GA run's best parameters vs the original,
     (b) all GA runs pooled vs the original."""
     title = f"GA over polyak and gamma ({experiment})"
@@ -149,7 +150,7 @@ def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
     return fig
 
 
-def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experiment: str = "all") -> Figure:
+def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experiment: str = ALL_SIX) -> Figure:
     """The paper's Figure 4: one panel per task, the original vs the GA-found parameters (all GA
     runs of the task pooled)."""
     title = f"GA over all six parameters ({experiment})"

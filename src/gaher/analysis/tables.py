@@ -15,14 +15,15 @@ from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, t
 from gaher.analysis.logs import with_int_columns
 from gaher.analysis.statistics import threshold_intervals
 from gaher.atomic import write_text_atomic
+from gaher.layout import ALL_SIX, POLYAK_GAMMA
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import BASELINES_REPORTS, FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
 
 METHOD_LABELS: dict[str, str] = {
     ORIGINAL: "original (baselines)",
     PAPER_TABLE1_SET: "paper's Table 1 (GA-found)",
-    "polyak_gamma": "GA over polyak, gamma",
-    "all": "GA over all six",
+    POLYAK_GAMMA: "GA over polyak, gamma",
+    ALL_SIX: "GA over all six",
 }
 """How the tables name a compare method: the named parameter sets, the GA experiments of Figures 2-4."""
 
@@ -120,7 +121,7 @@ def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFr
     epochs, steps = threshold_intervals(frame, seed, (task, level, group), n_resamples, confidence)
     followup = FOLLOWUP_EPOCHS.get(task_family(task))
     # The follow-up's GA-tuned mean stands beside both GA-found sets: ours and the paper's Table 1.
-    followup_value = {ORIGINAL: followup[0], "all": followup[1], PAPER_TABLE1_SET: followup[1]}.get(method) \
+    followup_value = {ORIGINAL: followup[0], ALL_SIX: followup[1], PAPER_TABLE1_SET: followup[1]}.get(method) \
         if followup else None
     return {
         "task": task, "level": level, "group": group, "method": method,

@@ -1,0 +1,89 @@
+"""The output layout under a results directory: every path pattern, how to format it and parse it.
+
+The workflow (workflow/rules/common.smk) formats these patterns into its rules' outputs; the
+analysis (gaher.analysis.logs) parses them back to know where a run came from. One definition of
+each, so the two cannot drift apart. Patterns are relative to the results directory and use
+Snakemake's wildcard syntax.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import PurePosixPath
+
+from gaher.config import SEARCHED_PARAMS
+
+POLYAK_GAMMA = "polyak_gamma"
+ALL_SIX = "all"
+GA_EXPERIMENTS: dict[str, tuple[str, ...]] = {POLYAK_GAMMA: ("polyak", "gamma"), ALL_SIX: SEARCHED_PARAMS}
+"""GA experiment name (the `experiment` wildcard) -> the parameters its GA searches."""
+GA_CONFIG_BLOCKS: dict[str, str] = {POLYAK_GAMMA: "ga_polyak_gamma", ALL_SIX: "ga_all"}
+"""GA experiment name -> its block in the workflow config."""
+
+TAU_SWEEP = "tau_sweep"
+COMPARE = "compare"
+RUN_FAMILIES: tuple[str, ...] = (TAU_SWEEP, COMPARE)
+"""Families of plain trainings: the polyak sweep and the comparison of parameter sets."""
+
+GA_RUN = "ga/{experiment}/{task}/ga{ga_seed}"
+TAU_SWEEP_RUN = "runs/tau_sweep/{task}/polyak{polyak}/seed{seed}"
+COMPARE_RUN = "runs/compare/{task}/{variant}/seed{seed}"
+COMPARE_SET_RUN = "runs/compare/{task}/{param_set}/seed{seed}"
+COMPARE_GA_RUN = "runs/compare/{task}/{experiment}-ga{ga_seed}/seed{seed}"
+GA_VARIANT = "{experiment}-ga{ga_seed}"
+"""A compare variant trained with a GA run's best parameters; a named parameter set is its own variant."""
+
+
+class LayoutError(ValueError):
+    """A path is not where the layout puts that kind of output; the message names it."""
+
+
+def ga_variant(experiment: str, ga_seed: int) -> str:
+    return GA_VARIANT.format(experiment=experiment, ga_seed=ga_seed)
+
+
+def polyak_dir(polyak: float) -> str:
+    """The sweep's directory value: two decimals, as the paper's sweep ('0.95')."""
+    return f"{polyak:.2f}"
+
+
+def _regex(pattern: str, tail: bool = False) -> re.Pattern[str]:
+    """The pattern as a regex with one named group per wildcard (a group stops at '/')."""
+    parts = re.split(r"\{(\w+)\}", pattern)
+    body = "".join(re.escape(p) if i % 2 == 0 else f"(?P<{p}>[^/]+?)" for i, p in enumerate(parts))
+    return re.compile(rf"(?:^|/){body}$" if tail else rf"{body}")
+
+
+_GA_RUN_RE = _regex(GA_RUN, tail=True)
+_GA_VARIANT_RE = _regex(GA_VARIANT)
+_RUN_RE = {TAU_SWEEP: _regex(TAU_SWEEP_RUN, tail=True), COMPARE: _regex(COMPARE_RUN, tail=True)}
+
+
+def parse_ga_run(directory: str | PurePosixPath) -> tuple[str, str, int]:
+    """(experiment, task, ga_seed) of a GA run directory .../ga/{experiment}/{task}/ga{ga_seed}."""
+    match = _GA_RUN_RE.search(PurePosixPath(directory).as_posix())
+    if match is None or not match["ga_seed"].isdigit():
+        raise LayoutError(f"{directory} is not a GA run directory .../{GA_RUN}")
+    return match["experiment"], match["task"], int(match["ga_seed"])
+
+
+def parse_run(directory: str | PurePosixPath, family: str) -> dict[str, str]:
+    """The wildcards of a training's run directory of ``family`` (task, seed, and polyak or variant)."""
+    if family not in _RUN_RE:
+        raise LayoutError(f"unknown run family {family!r}; choose one of {RUN_FAMILIES}")
+    match = _RUN_RE[family].search(PurePosixPath(directory).as_posix())
+    if match is None:
+        pattern = TAU_SWEEP_RUN if family == TAU_SWEEP else COMPARE_RUN
+        raise LayoutError(f"{directory} is not a {family} run directory .../{pattern}")
+    return match.groupdict()
+
+
+def parse_variant(variant: str, param_sets: tuple[str, ...]) -> tuple[str, int | None]:
+    """A named parameter set -> (its name, None); '{experiment}-ga{seed}' -> (experiment, seed)."""
+    if variant in param_sets:
+        return variant, None
+    match = _GA_VARIANT_RE.fullmatch(variant)
+    if match is None or not match["ga_seed"].isdigit():
+        raise LayoutError(f"compare variant {variant!r} is neither a parameter set ({', '.join(param_sets)}) "
+                          f"nor '{GA_VARIANT}'")
+    return match["experiment"], int(match["ga_seed"])
