@@ -74,6 +74,14 @@ ga_all:
       q_lr: [0.0, 0.01]
       pi_lr: [0.0, 0.01]
 
+# Beyond the paper: random search with the GA's budget (docs/ga.md). Off here: this default
+# reproduces the paper's procedure (and its committed reference run); config/ga_study/ compares
+# random search, racing and the finer fitness with the paper's GA.
+random_search:
+  enabled: false
+  runs: []
+  ga: {}
+
 # Fig. 2-4: original vs each GA run's best, on seeds the GA never trained on.
 compare:
   enabled: true

@@ -45,6 +45,11 @@ ga_all:
   runs: []
   ga: {}
 
+random_search:
+  enabled: false
+  runs: []
+  ga: {}
+
 compare:
   enabled: true
   tasks: [FetchPush-v4, FetchPickAndPlace-v4, FetchSlide-v4]

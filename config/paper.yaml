@@ -70,6 +70,11 @@ ga_all:
       q_lr: [0.0, 1.0]
       pi_lr: [0.0, 1.0]
 
+random_search:
+  enabled: false
+  runs: []
+  ga: {}
+
 compare:
   enabled: true
   tasks: []

@@ -183,3 +183,20 @@ def test_a_training_error_leaves_run_json_with_status_error_and_exit_code_1(tmp_
     assert record["status"] == "error" and "simulated crash" in record["message"]
     assert record["wall_s"] is not None and record["versions"]["gaher"]
     assert f"details in {out / 'run.json'}" in capsys.readouterr().err
+
+
+def test_finer_tests_log_every_k_cycles_and_leave_the_epoch_tests_unchanged(tmp_path):
+    base = {**TINY, "n_cycles": 2, "epochs": 2, "stop_at": 0.0}
+    plain = train(TrainConfig.from_dict(base), tmp_path / "plain")
+    fine = train(TrainConfig.from_dict({**base, "test_every_cycles": 1}), tmp_path / "fine")
+    lines = (tmp_path / "fine" / "fine_tests.csv").read_text().splitlines()
+    assert lines[0] == "cycle,env_steps,test/success_rate"
+    assert [line.split(",")[:2] for line in lines[1:]] == [["1", "100"], ["2", "200"], ["3", "300"], ["4", "400"]]
+    assert fine.fine_env_steps_to_threshold == 100  # stop_at 0: the first finer test reaches it
+
+    def strip(rows):
+        return [{k: v for k, v in r.items() if k not in WALL_CLOCK_COLUMNS} for r in rows]
+
+    assert strip(_rows(tmp_path / "plain")) == strip(_rows(tmp_path / "fine"))
+    assert "fine_env_steps_to_threshold" not in json.loads((tmp_path / "plain" / "run.json").read_text())
+    assert "test_every_cycles" not in plain.config

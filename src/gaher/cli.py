@@ -29,7 +29,7 @@ def _train_parser() -> argparse.ArgumentParser:
         flag, text = "--" + option.name.replace("_", "-"), option.metadata["help"]
         if option.name == "hidden":
             parser.add_argument(flag, type=int, nargs="+", default=list(option.default), help=text)
-        elif option.name == "n_cycles":
+        elif option.default is None:  # n_cycles, test_every_cycles: integers, off by default
             parser.add_argument(flag, type=int, default=None, help=text)
         else:
             parser.add_argument(flag, type=type(option.default), default=option.default, help=text)

@@ -71,6 +71,9 @@ class TrainConfig:
                                      "normalising, >= 0")
     norm_eps: float = _option(0.01, "floor of the normaliser's std, >= 0")
     norm_clip: float = _option(5.0, "normalised inputs clipped to [-norm_clip, norm_clip], >= 0")
+    test_every_cycles: int | None = _option(None, "also test every this many cycles (fine_tests.csv, "
+                                                  "run.json fine_env_steps_to_threshold), on test envs of their own "
+                                                  "so that the epoch tests stay as they are; >= 1, default: off")
     precision: str = _option("fp32", "matrix products of the wide hidden layers in fp32 (baselines) or bf16 "
                                      "(faster on CPUs with AMX/AVX512-BF16; a numerical deviation)")
     threads: int = _option(1, "torch threads (execution only, not part of the algorithm), >= 1")
@@ -86,8 +89,10 @@ class TrainConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
                 raise ConfigError(f"{name} = {value!r} must be an integer >= 1")
-        if self.n_cycles is not None and (not isinstance(self.n_cycles, int) or self.n_cycles < 1):
-            raise ConfigError(f"n_cycles = {self.n_cycles!r} must be an integer >= 1")
+        for name in ("n_cycles", "test_every_cycles"):
+            value = getattr(self, name)
+            if value is not None and (not isinstance(value, int) or isinstance(value, bool) or value < 1):
+                raise ConfigError(f"{name} = {value!r} must be an integer >= 1 (or left out)")
         if not isinstance(self.replay_k, int) or self.replay_k < 0:
             raise ConfigError(f"replay_k = {self.replay_k!r} must be an integer >= 0")
         if self.precision not in ("fp32", "bf16"):
@@ -121,8 +126,12 @@ class TrainConfig:
         return cls(**values)
 
     def to_dict(self) -> dict[str, Any]:
+        """The fields as JSON values; an option that is off (test_every_cycles None) is left out, so
+        that the records of runs without it stay as they were before the option existed."""
         record = dataclasses.asdict(self)
         record["hidden"] = list(self.hidden)
+        if self.test_every_cycles is None:
+            del record["test_every_cycles"]
         return record
 
     @property

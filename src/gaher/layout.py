@@ -15,9 +15,13 @@ from gaher.config import SEARCHED_PARAMS
 
 POLYAK_GAMMA = "polyak_gamma"
 ALL_SIX = "all"
-GA_EXPERIMENTS: dict[str, tuple[str, ...]] = {POLYAK_GAMMA: ("polyak", "gamma"), ALL_SIX: SEARCHED_PARAMS}
+RANDOM_SEARCH = "random"
+GA_EXPERIMENTS: dict[str, tuple[str, ...]] = {
+    POLYAK_GAMMA: ("polyak", "gamma"), ALL_SIX: SEARCHED_PARAMS, RANDOM_SEARCH: SEARCHED_PARAMS}
 """GA experiment name (the `experiment` wildcard) -> the parameters its GA searches."""
-GA_CONFIG_BLOCKS: dict[str, str] = {POLYAK_GAMMA: "ga_polyak_gamma", ALL_SIX: "ga_all"}
+GA_CONFIG_BLOCKS: dict[str, str] = {POLYAK_GAMMA: "ga_polyak_gamma", ALL_SIX: "ga_all", RANDOM_SEARCH: "random_search"}
+"""The random-search experiment runs the GA machinery with scheme 'random' (fresh random genomes each
+generation, the same decoding, bounds, training seed, cap and number of evaluations as the GA)."""
 """GA experiment name -> its block in the workflow config."""
 
 TAU_SWEEP = "tau_sweep"

@@ -60,9 +60,14 @@ class RunRecord:
     versions: dict[str, str] = field(default_factory=dict)
     git_commit: str | None = None
     wall_s: float | None = None
+    # Env steps at the first of the finer tests (config test_every_cycles) that reached stop_at.
+    fine_env_steps_to_threshold: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        record = dataclasses.asdict(self)
+        if "test_every_cycles" not in self.config:  # no finer tests: the key would only mislead
+            del record["fine_env_steps_to_threshold"]
+        return record
 
     def write(self, run_dir: str | os.PathLike[str]) -> None:
         write_json_atomic(Path(run_dir) / RUN_JSON, self.to_dict())

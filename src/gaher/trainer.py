@@ -115,9 +115,17 @@ class Trainer:
         self.test_worker = RolloutWorker([task.make() for _ in range(n_envs)], task.horizon, 1.0)
         self.train_worker.seed([int(s.generate_state(1)[0]) for s in env_seq.spawn(n_envs)])
         self.test_worker.seed([int(s.generate_state(1)[0]) for s in test_seq.spawn(n_envs)])
+        self.fine_test_worker: RolloutWorker | None = None
+        if cfg.test_every_cycles is not None:
+            # A stream spawned after the five above, so those (and every epoch test) stay unchanged.
+            fine_seq = seeds.spawn(1)[0]
+            self.fine_test_worker = RolloutWorker([task.make() for _ in range(n_envs)], task.horizon, 1.0)
+            self.fine_test_worker.seed([int(s.generate_state(1)[0]) for s in fine_seq.spawn(n_envs)])
         env = self.train_worker.envs[0]
         self.max_u = float(env.action_space.high[0])
-        self.train_worker.max_u = self.test_worker.max_u = self.max_u
+        for worker in (self.train_worker, self.test_worker, self.fine_test_worker):
+            if worker is not None:
+                worker.max_u = self.max_u
         self.reward_fn = env.compute_reward
         self.explore_rng = np.random.default_rng(explore_seq)
         self.replay_rng = np.random.default_rng(replay_seq)
@@ -181,6 +189,12 @@ class Trainer:
         self.agent.update_targets()
         return result.success, critic_loss, actor_loss
 
+    def fine_test(self) -> float:
+        """The finer test (test_every_cycles): success rate of n_test_rollouts batches of episodes."""
+        assert self.fine_test_worker is not None
+        results = [self.fine_test_worker.generate(self.act).success for _ in range(self.cfg.n_test_rollouts)]
+        return success_rate(np.concatenate(results))
+
     def test(self) -> tuple[float, float]:
         """Deterministic episodes: success rate and mean Q of the actions taken."""
         successes, q_sum, steps = [], 0.0, 0
@@ -195,6 +209,14 @@ class Trainer:
         return success_rate(np.concatenate(successes)), mean_q
 
 
+FINE_TEST_COLUMNS = ("cycle", "env_steps", "test/success_rate")
+
+
+def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
+    lines = [",".join(FINE_TEST_COLUMNS), *(f"{c},{s},{r!r}" for c, s, r in rows)]
+    return "\n".join(lines) + "\n"
+
+
 def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
     """Run training, writing progress.csv each epoch and run.json at the end; returns run.json's record."""
     out_dir = Path(out_dir)
@@ -207,7 +229,8 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
         torch.set_num_threads(cfg.threads)
         record.versions, record.git_commit = versions(), git_commit()
         trainer = Trainer(cfg)
-        env_steps = episodes = updates = 0
+        env_steps = episodes = updates = cycles = 0
+        fine_rows: list[tuple[int, int, float]] = []
         for epoch in range(1, cfg.epochs + 1):
             train_success, critic_loss, actor_loss = [], math.nan, math.nan
             for _ in range(cfg.cycles_per_epoch):
@@ -216,6 +239,12 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
                 env_steps += success.size * trainer.horizon
                 episodes += success.size
                 updates += cfg.n_batches
+                cycles += 1
+                if cfg.test_every_cycles is not None and cycles % cfg.test_every_cycles == 0:
+                    fine_rows.append((cycles, env_steps, trainer.fine_test()))
+                    write_text_atomic(out_dir / "fine_tests.csv", fine_tests_csv(fine_rows))
+                    if record.fine_env_steps_to_threshold is None and fine_rows[-1][2] >= cfg.stop_at:
+                        record.fine_env_steps_to_threshold = env_steps
             test_success, mean_q = trainer.test()
             rows.append({
                 "epoch": epoch, "env_steps": env_steps, "episodes": episodes, "updates": updates,

@@ -53,6 +53,12 @@ ga_all:
     bounds:
       q_lr: [0.0, 0.01]
       pi_lr: [0.0, 0.01]
+
+random_search:
+  enabled: false
+  runs: []
+  ga: {}
+
 compare:
   enabled: true
   tasks: []

@@ -25,7 +25,7 @@ from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN
 from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS
-from gaher.layout import RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN, ga_variant, polyak_dir
+from gaher.layout import RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN, ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
 from gaher.tasks import TASKS
 
@@ -101,6 +101,8 @@ def _ga_run_config(experiment, task, ga_seed):
     cfg = {k: v for k, v in shared.items() if k != "train"}
     cfg.update({k: v for k, v in override.items() if k != "train"})
     cfg["searched"] = GA_SEARCHED[experiment]
+    if experiment == RANDOM_SEARCH:  # the GA's budget and decoding, without selection
+        cfg["scheme"], cfg["elitism"] = "random", 0
     cfg["seed"] = int(ga_seed)
     cfg["train"] = {**_train_settings(shared["train"], override.get("train", {})), "task": task}
     return cfg

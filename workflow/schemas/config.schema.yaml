@@ -33,13 +33,17 @@ $defs:
       buffer_size: {type: integer, minimum: 1, description: "replay buffer size in transitions"}
       hidden: {type: array, items: {type: integer, minimum: 1}, minItems: 1, description: "hidden layer sizes"}
       precision: {type: string, enum: [fp32, bf16], description: "matrix products of the hidden layers"}
+      test_every_cycles: {type: [integer, "null"], minimum: 1, description: "also test every this many cycles (the GA's finer fitness); null = off"}
       threads: {type: integer, minimum: 1, description: "torch threads of one training; also the job's Snakemake threads"}
   ga_settings:
     description: GA fields (docs/ga.md); the GA seed comes from each run's ga_seeds and `searched` from the experiment.
     type: object
     additionalProperties: false
     properties:
-      scheme: {type: string, enum: [generational, steady_state], description: "generational (the paper's Alg. 1) or steady_state (the original code)"}
+      scheme: {type: string, enum: [generational, steady_state], description: "generational (the paper's Alg. 1) or steady_state (the original code); random_search uses scheme random itself"}
+      race_factor: {type: [number, "null"], minimum: 1, description: "racing (ours, off when left out or null): generation g's trainings capped at min(train.epochs, ceil(race_factor x E)), E the fewest epochs to the threshold so far"}
+      fitness: {type: string, enum: [epochs, env_steps], description: "epochs: the paper's 1 / epochs to the threshold (when left out); env_steps: 1 / env steps to it, from finer tests (needs fine_test_cycles)"}
+      fine_test_cycles: {type: integer, minimum: 1, description: "with fitness env_steps: test every this many cycles"}
       population_size: {type: integer, minimum: 2, description: "individuals per generation (steady_state: of generation 0)"}
       generations: {type: integer, minimum: 1, maximum: 999, description: "generations, numbered 0 .. generations-1"}
       selection_pressure: {type: number, minimum: 1, maximum: 2, description: "linear ranking selection pressure s"}
@@ -101,6 +105,7 @@ properties:
       buffer_size: {default: 1000000, description: "replay buffer transitions (baselines: 1e6)"}
       hidden: {default: [256, 256, 256], description: "hidden layers (baselines: 3 x 256)"}
       precision: {default: fp32, description: "fp32 (baselines) or bf16"}
+      test_every_cycles: {default: null, description: "finer tests every this many cycles; null = off (the paper)"}
       threads: {default: 1, description: "torch threads = the training job's threads"}
   ga:
     description: GA settings shared by both GA experiments (each may override them in its own `ga` block).
@@ -168,6 +173,24 @@ properties:
         $ref: "#/$defs/ga_settings"
         default: {}
         description: "overrides of the shared `ga` block for this experiment ({} = none)"
+  random_search:
+    description: >-
+      Beyond the paper, the control a GA must beat: per task and seed, as many random genomes of all
+      six parameters as a GA run of the shared `ga` block evaluates (population_size x generations,
+      the same decoding, bounds, training seed and cap), the best trained in the comparison.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      enabled: {type: boolean, default: false, description: "run this experiment"}
+      runs:
+        $ref: "#/$defs/ga_experiment_runs"
+        default: []
+        description: "per task, the seeds of the random draws (one random search each)"
+      ga:
+        $ref: "#/$defs/ga_settings"
+        default: {}
+        description: "overrides of the shared `ga` block ({} = none); scheme and elitism are set to random and 0"
   compare:
     description: >-
       Per task, named parameter sets (the original parameters, the paper's Table 1) and each GA

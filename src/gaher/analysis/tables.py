@@ -15,7 +15,7 @@ from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, t
 from gaher.analysis.logs import with_int_columns
 from gaher.analysis.statistics import threshold_intervals
 from gaher.atomic import write_text_atomic
-from gaher.layout import ALL_SIX, POLYAK_GAMMA
+from gaher.layout import ALL_SIX, POLYAK_GAMMA, RANDOM_SEARCH
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import BASELINES_REPORTS, FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
 
@@ -24,6 +24,7 @@ METHOD_LABELS: dict[str, str] = {
     PAPER_TABLE1_SET: "paper's Table 1 (GA-found)",
     POLYAK_GAMMA: "GA over polyak, gamma",
     ALL_SIX: "GA over all six",
+    RANDOM_SEARCH: "random search over all six",
 }
 """How the tables name a compare method: the named parameter sets, the GA experiments of Figures 2-4."""
 

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from gaher.atomic import dumps_json, write_json_atomic
-from gaher.ga.config import GAConfigError, load_ga_config
+from gaher.ga.config import GAConfigError, load_ga_config, training_settings
 from gaher.ga.fitness import cached_stub, check_cached_stub, run_outcome
 from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
 from gaher.ga.synthetic import SYNTHETIC_FITNESS, run_synthetic
@@ -45,7 +45,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         print(f"{ind['id']}: cached from {ind['cached_from']}, no training")
         return 0
     config = population["config"]
-    settings = {**config["train"], **ind["params"], "seed": config["train_seed"]}
+    settings = training_settings(config, population, ind["params"])
     # The training runs through the trainer's own entry point, so the GA never imports torch or MuJoCo.
     command = [sys.executable, "-m", "gaher", "train", *train_flags(settings), "--out", str(out)]
     done = subprocess.run(command, check=False)
@@ -76,7 +76,8 @@ def _assess(args: argparse.Namespace) -> int:
     outcomes = []
     for ind, run_dir in zip(individuals, args.runs, strict=True):
         if ind["evaluation"] == "train":
-            outcomes.append(run_outcome(run_dir, ind, population["config"]))
+            expected = training_settings(population["config"], population, ind["params"])
+            outcomes.append(run_outcome(run_dir, ind, population["config"], expected))
         else:
             check_cached_stub(run_dir, ind)
             outcomes.append(None)

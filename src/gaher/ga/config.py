@@ -18,7 +18,11 @@ import yaml
 from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS
 from gaher.published import PAPER_TABLE1
 
-SCHEMES: tuple[str, ...] = ("generational", "steady_state")
+SCHEMES: tuple[str, ...] = ("generational", "steady_state", "random")
+"""generational: the paper's Alg. 1; steady_state: the original code; random: random search, every
+generation a fresh random population (no selection), the control a GA must beat."""
+FITNESS: tuple[str, ...] = ("epochs", "env_steps")
+"""epochs: the paper's 1 / epochs to the threshold; env_steps: 1 / env steps to it, from finer tests."""
 DECODINGS: tuple[str, ...] = ("paper", "original")
 NEVER_REACHED: tuple[str, ...] = ("zero", "one_over_max")
 
@@ -45,6 +49,17 @@ DEFAULTS: dict[str, Any] = {
     "synthetic": {"target": {}, "scale": 10.0},  # target filled from PAPER_GA_PARAMS
 }
 """Every GA config field and its default; see docs/ga.md for what each one means."""
+
+OPTIONS: dict[str, Any] = {
+    # Racing (ours, not the paper's): generation g's trainings are capped at
+    # min(train.epochs, ceil(race_factor x E)), E the fewest epochs to the threshold so far in the run.
+    "race_factor": None,
+    # "env_steps": fitness 1 / env steps to the threshold, measured by tests every fine_test_cycles cycles.
+    "fitness": "epochs",
+    "fine_test_cycles": None,
+}
+"""Options beyond the paper. Each is off unless given, and a config that leaves them out validates to
+exactly the fields of DEFAULTS (so the GA files of earlier runs stay byte-identical)."""
 
 
 _ALLOWED = ", ".join(SEARCHED_PARAMS)
@@ -143,6 +158,43 @@ def _fixed(cfg: dict[str, Any]) -> dict[str, float]:
     return fixed
 
 
+def _options(cfg: dict[str, Any]) -> None:
+    """Check the options given (OPTIONS); those left out stay out."""
+    if cfg.get("race_factor") is not None:
+        factor = cfg["race_factor"]
+        if not _is_number(factor) or factor < 1:
+            raise GAConfigError(f"race_factor = {factor!r} must be a number >= 1 (or null: no racing)")
+        if not _is_int(cfg["train"].get("epochs")):
+            raise GAConfigError("race_factor needs train.epochs, the cap that racing lowers")
+    if "fitness" in cfg:
+        _choice_field(cfg, "fitness", FITNESS)
+    cycles = cfg.get("fine_test_cycles")
+    if cfg.get("fitness", "epochs") == "env_steps":
+        if not _is_int(cycles) or cycles < 1:
+            raise GAConfigError(f"fine_test_cycles = {cycles!r} must be an integer >= 1 when fitness is env_steps")
+    elif cycles is not None:
+        raise GAConfigError("fine_test_cycles applies to fitness: env_steps only")
+
+
+def race_factor(cfg: dict[str, Any]) -> float | None:
+    return cfg.get("race_factor")
+
+
+def fitness_kind(cfg: dict[str, Any]) -> str:
+    return cfg.get("fitness", "epochs")
+
+
+def training_settings(cfg: dict[str, Any], generation_file: dict[str, Any], params: dict[str, float]) -> dict[str, Any]:
+    """The training options of one individual of a generation file: the run's ``train`` block, the
+    individual's six parameters, the training seed, the generation's racing cap and the finer tests."""
+    settings = {**cfg["train"], **params, "seed": cfg["train_seed"]}
+    if "epoch_cap" in generation_file:
+        settings["epochs"] = generation_file["epoch_cap"]
+    if fitness_kind(cfg) == "env_steps":
+        settings["test_every_cycles"] = cfg["fine_test_cycles"]
+    return settings
+
+
 def _train(cfg: dict[str, Any]) -> dict[str, Any]:
     train = cfg["train"]
     if not isinstance(train, dict):
@@ -178,10 +230,10 @@ def validate_ga_config(raw: dict[str, Any]) -> dict[str, Any]:
     """Return a full, validated copy of ``raw`` with defaults filled; raise GAConfigError."""
     if not isinstance(raw, dict):
         raise GAConfigError(f"the GA config must be a mapping, not {type(raw).__name__}")
-    unknown = sorted(set(raw) - set(DEFAULTS))
+    unknown = sorted(set(raw) - set(DEFAULTS) - set(OPTIONS))
     if unknown:
         raise GAConfigError(f"unknown GA config field(s): {', '.join(unknown)}; "
-                            f"allowed: {', '.join(DEFAULTS)}")
+                            f"allowed: {', '.join([*DEFAULTS, *OPTIONS])}")
     cfg = copy.deepcopy(DEFAULTS)
     cfg.update(copy.deepcopy(raw))
     _choice_field(cfg, "scheme", SCHEMES)
@@ -193,9 +245,9 @@ def validate_ga_config(raw: dict[str, Any]) -> dict[str, Any]:
     _int_field(cfg, "pairs", 1)
     _int_field(cfg, "seed", 0)
     _int_field(cfg, "train_seed", 0)
-    if cfg["scheme"] == "steady_state" and cfg["elitism"]:
-        raise GAConfigError("elitism applies to the generational scheme only; steady_state keeps the "
-                            "best by construction (set elitism: 0)")
+    if cfg["scheme"] != "generational" and cfg["elitism"]:
+        raise GAConfigError(f"elitism applies to the generational scheme only, not {cfg['scheme']} (set elitism: 0)")
+    _options(cfg)
     _unit_field(cfg, "selection_pressure", 1.0, 2.0)
     _unit_field(cfg, "crossover_swap_prob")
     _unit_field(cfg, "mutation_rate")

@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from gaher.ga.config import fitness_kind
 from gaher.ga.population import GAError, Outcome
 from gaher.records import RUN_JSON, RecordError, read_json_object
 
@@ -43,29 +44,38 @@ def read_run_json(run_dir: str | os.PathLike[str], individual_id: str) -> dict[s
         raise GAError(f"run {run_dir} (individual {individual_id}): {err}") from None
 
 
-def fitness_of_run(record: dict[str, Any], never_reached: str, where: str) -> float:
-    """1 / epochs_to_threshold; 0 for a diverged run; a never-reached run per ``never_reached``
-    ('zero': 0, 'one_over_max': 1 / the run's max epochs, as the original code did)."""
+def fitness_of_run(record: dict[str, Any], never_reached: str, where: str, kind: str = "epochs",
+                   cap: int | None = None) -> float:
+    """The fitness of a finished training; 0 for a diverged run.
+
+    kind 'epochs' (the paper): 1 / epochs_to_threshold; 'env_steps': 1 / the env steps at the first
+    finer test that reached the threshold. A run that never reached it, or that racing stopped
+    first, scores per ``never_reached``: 'zero' 0, 'one_over_max' 1 / ``cap`` (the GA's training
+    cap, as the original code's 1/50; default the run's own epochs).
+    """
     status = record.get("status")
     if status == "diverged":
         return 0.0
     if status != "ok":
         raise GAError(f"{where}: status {status!r}, expected 'ok' or 'diverged'")
-    epochs = record.get("epochs_to_threshold")
-    if epochs is None:
+    field = "epochs_to_threshold" if kind == "epochs" else "fine_env_steps_to_threshold"
+    if kind != "epochs" and field not in record:
+        raise GAError(f"{where}: no {field}: the run was trained without finer tests")
+    value = record.get(field)
+    if value is None:
         if never_reached == "zero":
             return 0.0
-        max_epochs = record.get("config", {}).get("epochs")
+        max_epochs = cap if cap is not None else record.get("config", {}).get("epochs")
         if not _is_count(max_epochs):
             raise GAError(f"{where}: config.epochs = {max_epochs!r} is not a positive integer")
         return 1.0 / max_epochs
-    if not _is_count(epochs):
-        raise GAError(f"{where}: epochs_to_threshold = {epochs!r} is not a positive integer or null")
-    return 1.0 / epochs
+    if not _is_count(value):
+        raise GAError(f"{where}: {field} = {value!r} is not a positive integer or null")
+    return 1.0 / value
 
 
-def run_outcome(run_dir: str | os.PathLike[str], individual: dict[str, Any],
-                config: dict[str, Any]) -> Outcome:
+def run_outcome(run_dir: str | os.PathLike[str], individual: dict[str, Any], config: dict[str, Any],
+                expected: dict[str, Any] | None = None) -> Outcome:
     """The outcome of a trained individual, after checking its run really trained its parameters."""
     ident = individual["id"]
     where = f"run {run_dir} (individual {ident})"
@@ -78,7 +88,8 @@ def run_outcome(run_dir: str | os.PathLike[str], individual: dict[str, Any],
     run_config = record.get("config")
     if not isinstance(run_config, dict):
         raise GAError(f"{where}: run.json has no config")
-    expected = {**config["train"], **individual["params"], "seed": config["train_seed"]}
+    if expected is None:
+        expected = {**config["train"], **individual["params"], "seed": config["train_seed"]}
     for name, value in expected.items():
         got = run_config.get(name, "<missing>")
         if not _same(got, value):
@@ -86,7 +97,8 @@ def run_outcome(run_dir: str | os.PathLike[str], individual: dict[str, Any],
                           f"but individual {ident} has {name} = {value!r}")
     return {
         "status": status,
-        "fitness": fitness_of_run(record, config["never_reached"], where),
+        "fitness": fitness_of_run(record, config["never_reached"], where, fitness_kind(config),
+                                  config["train"].get("epochs")),
         "epochs_to_threshold": record.get("epochs_to_threshold"),
         "env_steps_to_threshold": record.get("env_steps_to_threshold"),
         "run": str(run_dir),

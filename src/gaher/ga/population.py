@@ -17,7 +17,7 @@ import numpy as np
 
 from gaher.config import SEARCHED_PARAMS
 from gaher.ga import operators as ops
-from gaher.ga.config import validate_ga_config
+from gaher.ga.config import race_factor, validate_ga_config
 from gaher.ga.encoding import Encoding, genome_from_str, genome_to_str
 from gaher.records import GA_FORMAT, RecordError, check_ga_file
 
@@ -85,10 +85,22 @@ def _mark_evaluations(individuals: list[dict[str, Any]], cache: dict[str, Any]) 
             ind["cached_from"] = source
 
 
+def epoch_cap(config: dict[str, Any], cache: dict[str, Any]) -> int:
+    """The training cap of the next generation: with racing, min(cap, ceil(factor x E)), E the fewest
+    epochs to the threshold in the cache (every training of the run so far); otherwise the cap."""
+    cap = config["train"]["epochs"]
+    factor = race_factor(config)
+    reached = [entry["epochs_to_threshold"] for entry in cache.values() if entry.get("epochs_to_threshold")]
+    if factor is None or not reached:
+        return cap
+    return min(cap, math.ceil(factor * min(reached)))
+
+
 def _file(config: dict[str, Any], generation: int, individuals: list[dict[str, Any]],
           members: list[dict[str, Any]] | None, cache: dict[str, Any]) -> dict[str, Any]:
     _mark_evaluations(individuals, cache)
-    return {
+    extra = {"epoch_cap": epoch_cap(config, cache)} if race_factor(config) is not None else {}
+    return {**extra,
         "format": FORMAT,
         "kind": "population",
         "generation": generation,
@@ -215,6 +227,10 @@ def breed(assessed: dict[str, Any]) -> dict[str, Any]:
     fitness = np.array([m["fitness"] for m in members], dtype=float)
     genomes = [genome_from_str(m["bits"]) for m in members]
     individuals: list[dict[str, Any]] = []
+    if cfg["scheme"] == "random":
+        genomes_now = ops.random_genomes(cfg["population_size"], encoding.length, rng)
+        individuals = [_individual(cfg, encoding, generation, i, g, "random", []) for i, g in enumerate(genomes_now)]
+        return _file(cfg, generation, individuals, None, copy.deepcopy(data["cache"]))
     if cfg["scheme"] == "generational":
         for i in ops.best_indices(fitness, cfg["elitism"]):
             individuals.append(_individual(cfg, encoding, generation, len(individuals), genomes[i],
