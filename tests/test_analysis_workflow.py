@@ -8,7 +8,7 @@ import shutil
 import subprocess
 
 from data.analysis.fake_logs import SNAKEMAKE, workflow_paths, write_fake_tree
-from data.workflow_copy import copy_workflow
+from data.workflow_copy import REPO, copy_workflow
 
 ANALYSIS_RULES = {"aggregate_runs", "aggregate_ga", "summarise_curves", "table_params", "table_epochs",
                   "plot_curves", "plot_ga_progress", "paper_numbers", "paper_pdf", "all"}
@@ -62,3 +62,21 @@ def test_reference_config_regenerates_everything_from_raw_logs(tmp_path):
     report = tmp_path / "report.html"
     snakemake(wf, "--configfile", str(reference), str(override), "--report", str(report))
     assert report.stat().st_size > 0
+
+
+def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
+    """config/hard_tasks_logs.yaml over the real raw logs of results/hard (a copy): analysis jobs
+    only, and every table and figure comes out."""
+    wf = copy_workflow(tmp_path / "wf")
+    results = tmp_path / "hard results"
+    shutil.copytree(REPO / "results" / "hard" / "runs", results / "runs")
+    override = tmp_path / "here.yaml"
+    override.write_text(f"results_dir: {results}\nanalysis: {{bootstrap_resamples: 200}}\n")
+    configs = [str(wf / "config/hard_tasks.yaml"), str(wf / "config/hard_tasks_logs.yaml"), str(override)]
+    planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
+    assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
+    snakemake(wf, "--configfile", *configs)
+    for rel in [*TABLES, "figures/param_sets_epochs.png", "figures/param_sets_env_steps.png", "paper/numbers.tex"]:
+        assert (results / rel).stat().st_size > 0, rel
+    epochs = (results / "tables/table_epochs.md").read_text()
+    assert "FetchPush-v4 | original (baselines)" in epochs and "FetchPush-v4 | paper's Table 1 (GA-found)" in epochs
