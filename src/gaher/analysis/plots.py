@@ -182,9 +182,10 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure
     """Beyond the paper: one panel per compared task, one line per compare method (each named
     parameter set, each GA experiment with its runs pooled).
 
-    A mean is drawn only over the epochs that every seed of the method logged: with compare.stop a
-    run ends at the threshold, and a mean over the runs still training would be a biased one.
-    A method with one seed is drawn as that run (its interval is a line).
+    The mean and its interval are drawn solid over the epochs that every seed of the method logged;
+    with compare.stop a run ends at the threshold, so later epochs average only the seeds still
+    training (a biased mean, drawn dotted and without a band). A method with one seed is drawn as
+    that run (its interval is a line).
     """
     title = "Parameter sets compared"
     pooled = summary[summary["level"] == "method"]
@@ -205,10 +206,14 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure
             label = f"{METHOD_LABELS.get(method, method)} ({seeds} seed{'s' if seeds != 1 else ''})"
             style = _ORIGINAL_STYLE if method == ORIGINAL else {"color": f"C{i % 10}"}
             _curve(ax, complete, axis, label, **style)
+            later = curve[curve["epoch"] >= complete["epoch"].max()].sort_values("epoch")
+            if len(later) > 1:  # after the first seed stopped: the seeds still training, dotted, no band
+                ax.plot(later[AXES[axis]], later["mean"], color=style["color"], linestyle=":", linewidth=1.2,
+                        alpha=0.8)
         _style_axes(ax, axis, task, _threshold(summary))
     for ax in flat[len(tasks):]:
         ax.set_axis_off()
-    _curves_title(fig, summary, title, scale_note, axis, "parameter set (a mean only where every seed ran)")
+    _curves_title(fig, summary, title, scale_note, axis, "parameter set (dotted: after the first seed stopped)")
     return fig
 
 
