@@ -63,3 +63,14 @@ def test_the_schema_train_settings_are_trainconfig_fields_with_its_defaults():
     per_run = {"task", "seed", "stop", *SEARCHED_PARAMS}
     fixed = {"action_l2", "clip_obs", "norm_eps", "norm_clip"}
     assert set(fields) - set(settings) == per_run | fixed
+
+
+def test_the_interruption_docs_say_what_to_do_after_snakemake_died():
+    # A kill -9, SIGHUP or OOM kill of Snakemake leaves orphaned jobs and a lock; "run the same
+    # command again" alone is not enough (the cluster-path issue, fault 8).
+    workflow = (REPO / "docs" / "workflow.md").read_text()
+    readme = (REPO / "README.md").read_text()
+    for text in (workflow, readme):
+        assert "snakemake --unlock" in text and "orphan" in text
+    assert "SIGHUP" in workflow and "OOM" in workflow
+    assert "one Snakemake command per checkout at a time" in readme.replace("\n", " ")
