@@ -7,6 +7,7 @@ import dataclasses
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 from gaher.config import SEARCHED_PARAMS, ConfigError, TrainConfig
 
@@ -63,6 +64,18 @@ def parse_train_args(argv: list[str]) -> tuple[TrainConfig, Path]:
             if name not in explicit:
                 values[name] = value
     return TrainConfig.from_dict(values), args.out
+
+
+def train_argv(settings: dict[str, Any]) -> list[str]:
+    """The `gaher train` options for a mapping of TrainConfig fields, the inverse of parse_train_args
+    (None: the trainer's default, left out; stop False: --no-stop)."""
+    argv: list[str] = []
+    for name, value in settings.items():
+        if name == "stop":
+            argv += [] if value else ["--no-stop"]
+        elif value is not None:
+            argv += [f"--{name.replace('_', '-')}", *(map(str, value) if isinstance(value, list) else [str(value)])]
+    return argv
 
 
 def train_main(argv: list[str]) -> int:

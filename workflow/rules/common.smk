@@ -21,6 +21,7 @@ import re
 import shutil
 from pathlib import Path
 
+from gaher.cli import train_argv
 from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN
@@ -41,11 +42,8 @@ ANALYSIS = config["analysis"]
 GA_EXPERIMENTS = dict(GA_CONFIG_BLOCKS)
 GA_SEARCHED = {experiment: list(searched) for experiment, searched in LAYOUT_GA_EXPERIMENTS.items()}
 
-# Output path patterns (gaher.layout), relative to R; logs and benchmarks mirror them under R/logs, R/benchmarks.
-GA_REL = GA_RUN
-TAU_SWEEP_REL = TAU_SWEEP_RUN
-COMPARE_SET_REL = COMPARE_SET_RUN
-COMPARE_GA_REL = COMPARE_GA_RUN
+# Output path patterns: gaher.layout (GA_RUN, TAU_SWEEP_RUN, COMPARE_*_RUN), relative to R; logs and
+# benchmarks mirror them under R/logs, R/benchmarks.
 
 
 def res(*parts):
@@ -187,7 +185,7 @@ def tau_sweep_polyaks():
 
 def tau_sweep_runs():
     return [
-        res(TAU_SWEEP_REL.format(task=task, polyak=polyak, seed=seed), "run.json")
+        res(TAU_SWEEP_RUN.format(task=task, polyak=polyak, seed=seed), "run.json")
         for task in tau_sweep_tasks()
         for polyak in tau_sweep_polyaks()
         for seed in config["tau_sweep"]["seeds"]
@@ -199,7 +197,7 @@ def ga_runs(experiment):
 
 
 def ga_dir(experiment, task, ga_seed):
-    return res(GA_REL.format(experiment=experiment, task=task, ga_seed=ga_seed))
+    return res(GA_RUN.format(experiment=experiment, task=task, ga_seed=ga_seed))
 
 
 def _ga_key(experiment, task, ga_seed):
@@ -275,12 +273,8 @@ def compare_runs(task):
 
 
 def train_flags(settings):
-    """`gaher train` options for a mapping of TrainConfig fields."""
-    flags = []
-    for name, value in settings.items():
-        flag = f"--{name.replace('_', '-')}"
-        flags.append(f"{flag} {' '.join(map(str, value))}" if isinstance(value, list) else f"{flag} {value}")
-    return " ".join(flags)
+    """`gaher train` options for a mapping of TrainConfig fields, as one shell string."""
+    return " ".join(train_argv(settings))
 
 
 # ---------------------------------------------------------------- input, params and threads functions

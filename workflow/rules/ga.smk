@@ -4,14 +4,14 @@
 
 rule ga_config:
     output:
-        res(GA_REL, "config.json"),
+        res(GA_RUN, "config.json"),
     params:
         # The config itself is a param, so changing any GA setting re-runs this GA run.
         ga_config=ga_config_params,
     log:
-        log_of(GA_REL, "config"),
+        log_of(GA_RUN, "config"),
     benchmark:
-        bench_of(GA_REL, "config")
+        bench_of(GA_RUN, "config")
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -26,13 +26,13 @@ rule ga_config:
 
 rule ga_init:
     input:
-        res(GA_REL, "config.json"),
+        res(GA_RUN, "config.json"),
     output:
-        res(GA_REL, "gen000.json"),
+        res(GA_RUN, "gen000.json"),
     log:
-        log_of(GA_REL, "gen000"),
+        log_of(GA_RUN, "gen000"),
     benchmark:
-        bench_of(GA_REL, "gen000")
+        bench_of(GA_RUN, "gen000")
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -44,16 +44,16 @@ rule ga_init:
 rule ga_evaluate:
     # One training per individual (or, for a fitness-cache hit, only the cached run.json).
     input:
-        res(GA_REL, "gen{gen}.json"),
+        res(GA_RUN, "gen{gen}.json"),
     output:
-        res(GA_REL, "runs/gen{gen}/ind{ind}/run.json"),
+        res(GA_RUN, "runs/gen{gen}/ind{ind}/run.json"),
     params:
         run_dir=run_dir,
         index=ga_evaluate_index,
     log:
-        log_of(GA_REL, "runs/gen{gen}/ind{ind}"),
+        log_of(GA_RUN, "runs/gen{gen}/ind{ind}"),
     benchmark:
-        bench_of(GA_REL, "runs/gen{gen}/ind{ind}")
+        bench_of(GA_RUN, "runs/gen{gen}/ind{ind}")
     threads: ga_train_threads
     resources:
         runtime=TRAIN_RUNTIME,
@@ -66,16 +66,16 @@ rule ga_evaluate:
 
 rule ga_assess:
     input:
-        population=res(GA_REL, "gen{gen}.json"),
+        population=res(GA_RUN, "gen{gen}.json"),
         runs=ga_generation_runs,
     output:
-        res(GA_REL, "gen{gen}.assessed.json"),
+        res(GA_RUN, "gen{gen}.assessed.json"),
     params:
         run_dirs=ga_generation_run_dirs,
     log:
-        log_of(GA_REL, "gen{gen}.assessed"),
+        log_of(GA_RUN, "gen{gen}.assessed"),
     benchmark:
-        bench_of(GA_REL, "gen{gen}.assessed")
+        bench_of(GA_RUN, "gen{gen}.assessed")
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -88,14 +88,14 @@ rule ga_breed:
     input:
         ga_previous_assessed,
     output:
-        res(GA_REL, "gen{gen}.json"),
+        res(GA_RUN, "gen{gen}.json"),
     wildcard_constraints:
         # gen000 comes from ga_init.
         gen=r"(?!000)\d{3}",
     log:
-        log_of(GA_REL, "gen{gen}"),
+        log_of(GA_RUN, "gen{gen}"),
     benchmark:
-        bench_of(GA_REL, "gen{gen}")
+        bench_of(GA_RUN, "gen{gen}")
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -108,11 +108,11 @@ rule ga_best:
     input:
         ga_run_assessed,
     output:
-        res(GA_REL, "best.json"),
+        res(GA_RUN, "best.json"),
     log:
-        log_of(GA_REL, "best"),
+        log_of(GA_RUN, "best"),
     benchmark:
-        bench_of(GA_REL, "best")
+        bench_of(GA_RUN, "best")
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,

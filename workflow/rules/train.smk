@@ -4,15 +4,15 @@
 
 rule tau_sweep_train:
     output:
-        run=res(TAU_SWEEP_REL, "run.json"),
-        progress=res(TAU_SWEEP_REL, "progress.csv"),
+        run=res(TAU_SWEEP_RUN, "run.json"),
+        progress=res(TAU_SWEEP_RUN, "progress.csv"),
     params:
         run_dir=run_dir,
         flags=tau_sweep_flags,
     log:
-        log_of(TAU_SWEEP_REL),
+        log_of(TAU_SWEEP_RUN),
     benchmark:
-        bench_of(TAU_SWEEP_REL)
+        bench_of(TAU_SWEEP_RUN)
     threads: tau_sweep_threads
     resources:
         runtime=TRAIN_RUNTIME,
@@ -25,16 +25,16 @@ rule tau_sweep_train:
 
 rule compare_train_param_set:
     output:
-        run=res(COMPARE_SET_REL, "run.json"),
-        progress=res(COMPARE_SET_REL, "progress.csv"),
+        run=res(COMPARE_SET_RUN, "run.json"),
+        progress=res(COMPARE_SET_RUN, "progress.csv"),
     params:
         run_dir=run_dir,
         flags=compare_flags,
         param_set=param_set_flags,
     log:
-        log_of(COMPARE_SET_REL),
+        log_of(COMPARE_SET_RUN),
     benchmark:
-        bench_of(COMPARE_SET_REL)
+        bench_of(COMPARE_SET_RUN)
     threads: compare_threads
     resources:
         runtime=TRAIN_RUNTIME,
@@ -49,15 +49,15 @@ rule compare_train_ga:
     input:
         best=compare_best_input,
     output:
-        run=res(COMPARE_GA_REL, "run.json"),
-        progress=res(COMPARE_GA_REL, "progress.csv"),
+        run=res(COMPARE_GA_RUN, "run.json"),
+        progress=res(COMPARE_GA_RUN, "progress.csv"),
     params:
         run_dir=run_dir,
         flags=compare_flags,
     log:
-        log_of(COMPARE_GA_REL),
+        log_of(COMPARE_GA_RUN),
     benchmark:
-        bench_of(COMPARE_GA_REL)
+        bench_of(COMPARE_GA_RUN)
     threads: compare_threads
     resources:
         runtime=TRAIN_RUNTIME,

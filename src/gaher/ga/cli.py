@@ -7,24 +7,25 @@ input error (a failed, missing or mismatched run, a wrong file), with a message 
 from __future__ import annotations
 
 import argparse
-import json
 import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
 from gaher.atomic import dumps_json, write_json_atomic
+from gaher.cli import train_argv
 from gaher.ga.config import GAConfigError, load_ga_config, training_settings
 from gaher.ga.fitness import cached_stub, check_cached_stub, run_outcome
 from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
 from gaher.ga.synthetic import SYNTHETIC_FITNESS, run_synthetic
+from gaher.records import RecordError, read_json_object
 
 
 def _read_ga_file(path: str, kind: str) -> dict[str, Any]:
     try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise GAError(f"cannot read {path}: {err}") from None
+        data = read_json_object(path)
+    except RecordError as err:
+        raise GAError(str(err)) from None
     return check_file(data, kind, path)
 
 
@@ -47,24 +48,13 @@ def _evaluate(args: argparse.Namespace) -> int:
     config = population["config"]
     settings = training_settings(config, population, ind["params"])
     # The training runs through the trainer's own entry point, so the GA never imports torch or MuJoCo.
-    command = [sys.executable, "-m", "gaher", "train", *train_flags(settings), "--out", str(out)]
+    command = [sys.executable, "-m", "gaher", "train", *train_argv(settings), "--out", str(out)]
     done = subprocess.run(command, check=False)
     if done.returncode != 0:
         print(f"gaher ga evaluate: training of {ind['id']} in {out} failed (gaher train exit code "
               f"{done.returncode})", file=sys.stderr)
         return 1
     return 0
-
-
-def train_flags(settings: dict[str, Any]) -> list[str]:
-    """`gaher train` options for a mapping of training options (None: the trainer's default)."""
-    flags = []
-    for name, value in settings.items():
-        if name == "stop":
-            flags += [] if value else ["--no-stop"]
-        elif value is not None:
-            flags += [f"--{name.replace('_', '-')}", *(map(str, value) if isinstance(value, list) else [str(value)])]
-    return flags
 
 
 def _assess(args: argparse.Namespace) -> int:
