@@ -20,7 +20,6 @@ RUN_JSON = "run.json"
 TRAINED_STATUSES = ("ok", "diverged")
 """Statuses of a training that finished: 'ok' (reached the cap or the threshold) or 'diverged'."""
 GA_FORMAT = "gaher.ga/1"
-GA_KINDS = ("population", "assessed")
 
 
 class RecordError(ValueError):

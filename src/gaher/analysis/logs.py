@@ -81,9 +81,9 @@ def parse_variant(variant: str) -> tuple[str, int | None]:
         raise LogError(str(err)) from None
 
 
-def _read_progress(directory: Path, record: dict[str, Any]) -> pd.DataFrame:
+def _read_progress(directory: Path, epochs_run: int) -> pd.DataFrame:
     path = directory / "progress.csv"
-    if record.get("epochs_run") == 0 and not path.exists():
+    if epochs_run == 0 and not path.exists():
         # A run that diverged in its first epoch logged no epoch at all.
         return pd.DataFrame({"epoch": [], "env_steps": [], "success": []})
     try:
@@ -100,23 +100,22 @@ def _run_row(directory: Path, family: str) -> tuple[dict[str, Any], pd.DataFrame
         raise LogError(str(err)) from None
     if run.status not in TRAINED_STATUSES:
         raise LogError(f"{directory}: status {run.status!r}; a {family} run must be one of {TRAINED_STATUSES}")
-    record, status, config = run.to_dict(), run.status, run.config
+    config = run.config
     try:
         where = layout.parse_run(directory, family)
     except layout.LayoutError as err:
         raise LogError(str(err)) from None
     variant = where.get("variant", f"polyak{where.get('polyak')}")
     method, ga_seed = parse_variant(variant) if family == COMPARE else (TAU_SWEEP, None)
-    progress = _read_progress(directory, record)
-    stop_at = float(record["stop_at"])
+    progress = _read_progress(directory, run.epochs_run)
+    stop_at = float(run.stop_at)
     epoch, steps = to_threshold(progress["epoch"], progress["env_steps"], progress["success"], stop_at)
-    if (epoch, steps) != (record.get("epochs_to_threshold"), record.get("env_steps_to_threshold")):
+    if (epoch, steps) != (run.epochs_to_threshold, run.env_steps_to_threshold):
         raise LogError(f"{directory}: progress.csv first reaches {stop_at} at epoch {epoch} ({steps} steps), "
-                       f"run.json says {record.get('epochs_to_threshold')} "
-                       f"({record.get('env_steps_to_threshold')} steps)")
+                       f"run.json says {run.epochs_to_threshold} ({run.env_steps_to_threshold} steps)")
     row = {
         "family": family, "task": config["task"], "variant": variant, "method": method, "ga_seed": ga_seed,
-        "seed": config["seed"], "status": status, "epochs_to_threshold": epoch, "env_steps_to_threshold": steps,
+        "seed": config["seed"], "status": run.status, "epochs_to_threshold": epoch, "env_steps_to_threshold": steps,
         "epochs_run": len(progress), "max_epochs": config.get("epochs"), "stop_at": stop_at,
         "workers": config.get("workers"), **{name: config[name] for name in SEARCHED_PARAMS},
         "run_dir": directory.as_posix(),
