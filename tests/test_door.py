@@ -34,7 +34,8 @@ def env():
 
 class ScriptedOpener:
     """Hand-written policy: stop in front of the handle, move the open fingers around the bar,
-    close them, then pull the handle along its arc to theta*. Reads only the observation."""
+    close them, then pull the handle along its arc to theta*, at most 1.5 cm per step (faster
+    pulls slip out of the fingers on some seeds). Reads only the observation."""
 
     def __init__(self) -> None:
         self.phase, self.closed_steps = "approach", 0
@@ -61,7 +62,8 @@ class ScriptedOpener:
             turn = obs["desired_goal"][3] - o[OBS["hinge_angle"]][0]
             c, s = np.cos(turn), np.sin(turn)
             r = handle - anchor
-            target, grip = anchor + np.array([c * r[0] - s * r[1], s * r[0] + c * r[1], r[2]]), 1.0
+            target = anchor + np.array([c * r[0] - s * r[1], s * r[0] + c * r[1], r[2]])
+            return np.append(np.clip(20.0 * (target - eef), -0.3, 0.3), 1.0)
         return np.append(np.clip(20.0 * (target - eef), -1.0, 1.0), grip)
 
 

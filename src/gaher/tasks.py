@@ -23,10 +23,17 @@ class TaskSpec:
     horizon: int
     # baselines' default n_cycles for the task (FetchReach uses 10, the rest 50).
     n_cycles: int
+    # Arguments for the training episodes' envs where they differ from the test envs' (a training-only
+    # start-state mixture, say); None: the same env for both.
+    train_factory_args: tuple[str, ...] | None = None
+    # The env's own version where the task is ours (recorded in run.json); empty for library envs.
+    env_version: str = ""
 
-    def make(self) -> gym.Env:
+    def make(self, training: bool = False) -> gym.Env:
+        """A fresh env; ``training`` picks the training episodes' variant where the task has one."""
         module_name, func_name = self.factory.split(":")
-        return getattr(importlib.import_module(module_name), func_name)(*self.factory_args)
+        args = self.train_factory_args if training and self.train_factory_args is not None else self.factory_args
+        return getattr(importlib.import_module(module_name), func_name)(*args)
 
 
 _FETCH = "gaher.envs.fetch:make_fetch_env"
@@ -40,7 +47,10 @@ TASKS: dict[str, TaskSpec] = {
         TaskSpec("FetchPush-v4", _FETCH, ("FetchPush-v4",), horizon=50, n_cycles=50),
         TaskSpec("FetchSlide-v4", _FETCH, ("FetchSlide-v4",), horizon=50, n_cycles=50),
         TaskSpec("FetchPickAndPlace-v4", _FETCH, ("FetchPickAndPlace-v4",), horizon=50, n_cycles=50),
-        TaskSpec("DoorOpening-v0", _DOOR, (), horizon=50, n_cycles=50),
+        TaskSpec(
+            "DoorOpening-v0", _DOOR, ("test",), horizon=50, n_cycles=50, train_factory_args=("train",),
+            env_version="2",
+        ),
     )
 }
 

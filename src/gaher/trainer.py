@@ -111,7 +111,7 @@ class Trainer:
         n_envs = cfg.workers * cfg.rollout_batch_size
         seeds = np.random.SeedSequence(cfg.seed)
         env_seq, test_seq, explore_seq, replay_seq, torch_seq = seeds.spawn(5)
-        self.train_worker = RolloutWorker([task.make() for _ in range(n_envs)], task.horizon, 1.0)
+        self.train_worker = RolloutWorker([task.make(training=True) for _ in range(n_envs)], task.horizon, 1.0)
         self.test_worker = RolloutWorker([task.make() for _ in range(n_envs)], task.horizon, 1.0)
         self.train_worker.seed([int(s.generate_state(1)[0]) for s in env_seq.spawn(n_envs)])
         self.test_worker.seed([int(s.generate_state(1)[0]) for s in test_seq.spawn(n_envs)])
@@ -208,8 +208,48 @@ class Trainer:
             raise Diverged(f"test Q became non-finite ({mean_q})")
         return success_rate(np.concatenate(successes)), mean_q
 
+    def pop_episode_stats(self) -> dict[str, list[dict[str, Any]]]:
+        """Per-episode diagnostics of envs that keep them (DoorOpening), by split; empty otherwise."""
+        workers = {"train": self.train_worker, "test": self.test_worker}
+        if self.fine_test_worker is not None:
+            workers["fine_test"] = self.fine_test_worker
+        return {
+            split: [s for env in worker.envs for s in env.pop_episode_stats()]
+            for split, worker in workers.items()
+            if hasattr(worker.envs[0], "pop_episode_stats")
+        }
+
 
 FINE_TEST_COLUMNS = ("cycle", "env_steps", "test/success_rate")
+EPISODE_STATS_COLUMNS = ("epoch", "split", "group", "episodes")
+"""episode_stats.csv's leading columns; the env's numeric statistics (their means) follow."""
+
+
+def summarise_episode_stats(epoch: int, split: str, stats: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Rows of episode_stats.csv for one epoch and split: the mean of each statistic, per group and overall.
+
+    ``stats`` are the envs' ``pop_episode_stats()`` dicts: a string ``group`` (a start state, say)
+    and numbers or booleans.
+    """
+    rows = []
+    groups = sorted({s["group"] for s in stats})
+    for group in (["all"] if len(groups) == 1 else ["all", *groups]):
+        chosen = [s for s in stats if group in ("all", s["group"])]
+        row: dict[str, Any] = {"epoch": epoch, "split": split, "group": group, "episodes": len(chosen)}
+        for key in chosen[0]:
+            if key != "group":
+                row[key] = sum(float(s[key]) for s in chosen) / len(chosen)
+        rows.append(row)
+    return rows
+
+
+def episode_stats_csv(rows: list[dict[str, Any]]) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+    return buffer.getvalue()
 
 
 def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
@@ -228,9 +268,12 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
         # Inside the try: a failure here too leaves a run.json with status 'error'.
         torch.set_num_threads(cfg.threads)
         record.versions, record.git_commit = versions(), git_commit()
+        if get_task(cfg.task).env_version:
+            record.versions["env"] = get_task(cfg.task).env_version
         trainer = Trainer(cfg)
         env_steps = episodes = updates = cycles = 0
         fine_rows: list[tuple[int, int, float]] = []
+        stats_rows: list[dict[str, Any]] = []
         for epoch in range(1, cfg.epochs + 1):
             train_success, critic_loss, actor_loss = [], math.nan, math.nan
             for _ in range(cfg.cycles_per_epoch):
@@ -253,6 +296,12 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
                 "train/critic_loss": critic_loss, "train/actor_loss": actor_loss,
             })
             write_text_atomic(out_dir / "progress.csv", progress_csv(rows))
+            episode_stats = trainer.pop_episode_stats()
+            for split in ("train", "test"):
+                if episode_stats.get(split):
+                    stats_rows.extend(summarise_episode_stats(epoch, split, episode_stats[split]))
+            if stats_rows:
+                write_text_atomic(out_dir / "episode_stats.csv", episode_stats_csv(stats_rows))
             record.epochs_run = epoch
             record.final_test_success = test_success
             record.best_test_success = max(record.best_test_success or 0.0, test_success)
