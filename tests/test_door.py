@@ -16,11 +16,15 @@ from gymnasium.utils.env_checker import check_env
 
 from gaher.envs.door import (
     ANGLE_TOLERANCE,
+    DESIGNS,
+    DOOR_MOVED,
     GRIPPER_ORIENTATION,
     HORIZON,
     OBS,
     OBS_DIM,
+    TARGET_ANGLES,
     DoorOpeningEnv,
+    make_door_env,
 )
 from gaher.tasks import get_task
 
@@ -133,6 +137,125 @@ def test_truncates_at_the_horizon_and_never_terminates(env):
         assert not terminated
         assert truncated == (t == HORIZON)
         assert info["is_success"] in (0.0, 1.0)
+
+
+def _play(env: DoorOpeningEnv, policy, seed: int | None = None) -> dict:
+    """One episode's diagnostics (the module's env also plays other tests' episodes: dropped first)."""
+    env.pop_episode_stats()
+    obs, _ = env.reset(seed=seed)
+    for _ in range(HORIZON):
+        obs, *_ = env.step(policy(obs))
+    (stats,) = env.pop_episode_stats()
+    return stats
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_scripted_opener_opens_the_door_on_every_seed_and_the_diagnostics_say_so(env, seed):
+    stats = _play(env, ScriptedOpener(), seed)
+    assert stats["success"] and stats["door_moved"]
+    assert stats["final_distance"] < 0.05 and stats["final_hinge"] > TARGET_ANGLES[0] - ANGLE_TOLERANCE
+    assert stats["group"] == "standard"
+
+
+def test_door_moved_is_false_when_nothing_touches_the_door(env):
+    stats = _play(env, lambda obs: np.array([0.0, 0.0, 0.0, -1.0]), seed=2)
+    assert not stats["door_moved"] and not stats["success"]
+    assert abs(stats["final_hinge"]) < DOOR_MOVED
+    assert stats["final_distance"] > 0.1  # the standard start is 16 cm in front of the handle
+    assert env.pop_episode_stats() == []  # popped once
+
+
+def test_door_moved_compares_the_hinge_travel_with_its_threshold(env):
+    """The door set open mid-episode, just below and just above DOOR_MOVED, then left alone."""
+    for angle, moved in ((DOOR_MOVED - 0.01, False), (DOOR_MOVED + 0.01, True)):
+        env.pop_episode_stats()
+        env.reset(seed=4)
+        for t in range(HORIZON):
+            if t == 10:
+                sim = env.robosuite_env.sim
+                sim.data.qpos[env.robosuite_env.hinge_qpos_addr] = angle
+                sim.forward()
+            env.step(np.array([0.0, 0.0, 0.0, -1.0]))
+        (stats,) = env.pop_episode_stats()
+        assert stats["door_moved"] == moved, (angle, stats)
+        assert stats["final_hinge"] == pytest.approx(angle, abs=1e-3)
+
+
+@pytest.fixture(scope="module")
+def grasp_start_envs():
+    train_env, test_env = make_door_env("train", "grasp_start"), make_door_env("test", "grasp_start")
+    yield train_env, test_env
+    train_env.close()
+    test_env.close()
+
+
+def test_grasp_start_mixture_has_its_fraction_in_training_and_never_in_tests(grasp_start_envs):
+    train_env, test_env = grasp_start_envs
+    assert DESIGNS["grasp_start"][0]["start_mixture"] == {"grasped": 0.5}
+    train_env.reset(seed=0)
+    starts = [train_env.reset()[1]["start"] for _ in range(200)]
+    # 200 draws of probability 0.5: 100 +- 3.5 standard deviations.
+    assert 65 <= starts.count("grasped") <= 135 and set(starts) == {"grasped", "standard"}
+    test_env.reset(seed=0)
+    assert {test_env.reset()[1]["start"] for _ in range(50)} == {"standard"}
+
+
+def test_grasped_start_holds_the_bar_with_the_door_closed_and_is_seeded(grasp_start_envs):
+    train_env, _ = grasp_start_envs
+
+    def grasped_start(seed: int) -> dict[str, np.ndarray]:
+        obs, info = train_env.reset(seed=seed)
+        while info["start"] != "grasped":
+            obs, info = train_env.reset()
+        return obs
+
+    obs = grasped_start(3)
+    o = obs["observation"]
+    assert np.linalg.norm(o[OBS["eef_rel_handle"]]) < 0.02
+    assert abs(o[OBS["hinge_angle"]][0]) < DOOR_MOVED
+    assert o[OBS["gripper_qpos"]][0] < 0.03  # fingers closed on the 4 cm bar, not fully open (0.04)
+    np.testing.assert_array_equal(grasped_start(3)["observation"], o)
+    train_env.pop_episode_stats()
+
+    # From the grasp, the opener's pull alone opens the door.
+    obs = grasped_start(3)
+    opener = ScriptedOpener()
+    opener.phase = "pull"
+    for _ in range(HORIZON):
+        obs, _, _, _, info = train_env.step(opener(obs))
+    assert info["is_success"] == 1.0
+    stats = train_env.pop_episode_stats()[-1]
+    assert stats["group"] == "grasped" and stats["door_moved"]
+
+
+def test_goal_curriculum_draws_training_goals_below_the_test_range_only_in_training():
+    train_env, test_env = make_door_env("train", "goal_curriculum"), make_door_env("test", "goal_curriculum")
+    train_env.reset(seed=0)
+    test_env.reset(seed=0)
+    train_goals = np.array([train_env.reset()[0]["desired_goal"][3] for _ in range(100)])
+    test_goals = np.array([test_env.reset()[0]["desired_goal"][3] for _ in range(100)])
+    assert train_goals.min() < TARGET_ANGLES[0] <= test_goals.min() and test_goals.max() <= TARGET_ANGLES[1]
+    assert train_goals.min() >= 0.0 and train_goals.max() <= TARGET_ANGLES[1]
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"start_mixture": {"grapsed": 0.5}}, "start_mixture"),
+        ({"start_mixture": {"grasped": 0.7, "at_handle": 0.5}}, "start_mixture"),
+        ({"goal_angles": (0.3, 0.1)}, "goal_angles"),
+    ],
+)
+def test_bad_design_arguments_are_refused_naming_them(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        DoorOpeningEnv(**kwargs)
+
+
+def test_unknown_design_or_role_is_refused_naming_the_choices():
+    with pytest.raises(ValueError, match=r"unknown door design 'grasp'.*grasp_start"):
+        make_door_env("train", "grasp")
+    with pytest.raises(ValueError, match="role"):
+        make_door_env("training")
 
 
 def test_scripted_opener_succeeds_and_compute_reward_matches_step(env):

@@ -10,7 +10,15 @@ import pytest
 
 from gaher.config import ConfigError, TrainConfig
 from gaher.envs.fetch import make_fetch_env
-from gaher.trainer import PROGRESS_COLUMNS, WALL_CLOCK_COLUMNS, success_rate, train
+from gaher.tasks import get_task
+from gaher.trainer import (
+    EPISODE_STATS_COLUMNS,
+    PROGRESS_COLUMNS,
+    WALL_CLOCK_COLUMNS,
+    success_rate,
+    summarise_episode_stats,
+    train,
+)
 
 TINY = {"task": "FetchReach-v4", "epochs": 2, "n_cycles": 2, "n_batches": 3, "batch_size": 32,
         "n_test_rollouts": 1, "hidden": (16, 16), "stop": False}
@@ -200,3 +208,33 @@ def test_finer_tests_log_every_k_cycles_and_leave_the_epoch_tests_unchanged(tmp_
     assert strip(_rows(tmp_path / "plain")) == strip(_rows(tmp_path / "fine"))
     assert "fine_env_steps_to_threshold" not in json.loads((tmp_path / "plain" / "run.json").read_text())
     assert "test_every_cycles" not in plain.config
+
+
+def test_summarise_episode_stats_averages_each_group_and_all():
+    stats = [
+        {"group": "standard", "door_moved": False, "final_hinge": 0.0},
+        {"group": "grasped", "door_moved": True, "final_hinge": 0.3},
+        {"group": "grasped", "door_moved": False, "final_hinge": 0.1},
+    ]
+    rows = summarise_episode_stats(4, "train", stats)
+    assert [(r["group"], r["episodes"]) for r in rows] == [("all", 3), ("grasped", 2), ("standard", 1)]
+    assert rows[0]["door_moved"] == pytest.approx(1 / 3) and rows[1]["final_hinge"] == pytest.approx(0.2)
+    assert all(r["epoch"] == 4 and r["split"] == "train" for r in rows)
+    # One group only: just the overall row.
+    assert [r["group"] for r in summarise_episode_stats(1, "test", stats[:1])] == ["all"]
+
+
+def test_door_runs_log_episode_stats_and_the_env_version_fetch_runs_do_not(tmp_path):
+    door = {**TINY, "task": "DoorOpening-v0", "epochs": 1, "n_cycles": 1, "n_batches": 1}
+    record = train(TrainConfig.from_dict(door), tmp_path / "door")
+    with open(tmp_path / "door" / "episode_stats.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert tuple(rows[0])[: len(EPISODE_STATS_COLUMNS)] == EPISODE_STATS_COLUMNS
+    assert {"door_moved", "final_distance", "final_hinge", "success"} <= set(rows[0])
+    # 1 cycle x 2 training episodes; 1 test rollout of 2 episodes.
+    assert [(r["split"], r["group"], r["episodes"]) for r in rows] == [("train", "all", "2"), ("test", "all", "2")]
+    assert record.versions["env"] == get_task("DoorOpening-v0").env_version != ""
+
+    fetch = train(TrainConfig.from_dict({**TINY, "epochs": 1}), tmp_path / "fetch")
+    assert not (tmp_path / "fetch" / "episode_stats.csv").exists()
+    assert "env" not in fetch.versions
