@@ -3,8 +3,9 @@
 Each design trains with baselines' original parameters and the paper's 4 workers, 50 cycles per
 epoch, for ``--epochs`` epochs (``--stop`` ends a run at the first epoch with test success >= 0.85);
 the raw logs (progress.csv, run.json, episode_stats.csv) go to ``--out``/<design>_seed<seed>.
-The table (printed, and kept as ``--out``/pilots.md) reads only those logs, so ``--table-only``
-rebuilds it without training.
+The table (printed, and kept as ``--out``/pilots.md) and the curves (``--out``/curves.png: test
+success and the share of test episodes that moved the door, per epoch) read only those logs, so
+``--table-only`` rebuilds both without training.
 
     python bench/door_pilots.py --designs grasp_start handle_start --epochs 10
     python bench/door_pilots.py --designs grasp_start --seeds 0 1 2 --epochs 50 --stop
@@ -22,7 +23,7 @@ from pathlib import Path
 
 from gaher.atomic import write_text_atomic
 from gaher.config import TrainConfig
-from gaher.envs.door import DESIGNS
+from gaher.envs.door import DESIGNS, DOOR_MOVED
 from gaher.tasks import TASKS, get_task
 
 DEFAULT_OUT = Path("bench/results/door_pilots")
@@ -71,6 +72,32 @@ def table(out: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def plot_curves(out: Path) -> None:
+    """Test success and test door-moved share per epoch, one line per run."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from gaher.analysis.plots import save_figure
+
+    fig, (success_ax, moved_ax) = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
+    for run in sorted(p for p in out.iterdir() if (p / "run.json").is_file()):
+        progress = _read_csv(run / "progress.csv")
+        moved = [r for r in _read_csv(run / "episode_stats.csv") if r["split"] == "test" and r["group"] == "all"]
+        epochs = [int(r["epoch"]) for r in progress]
+        success_ax.plot(epochs, [float(r["test/success_rate"]) for r in progress], marker=".", label=run.name)
+        moved_ax.plot([int(r["epoch"]) for r in moved], [float(r["door_moved"]) for r in moved], marker=".")
+    success_ax.axhline(0.85, color="grey", linestyle=":", linewidth=1)
+    success_ax.set(xlabel="epoch (4 workers x 50 cycles = 20,000 env steps)", ylabel="test success rate",
+                   ylim=(-0.02, 1.02))
+    moved_ax.set(xlabel="epoch", ylabel=f"test episodes that moved the door > {DOOR_MOVED} rad", ylim=(-0.02, 1.02))
+    success_ax.legend(fontsize=7)
+    fig.suptitle("DoorOpening-v0 (version 2) pilots: original parameters, seed per run")
+    save_figure(fig, [out / "curves.png"])
+    plt.close(fig)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--designs", nargs="+", default=[], choices=list(DESIGNS))
@@ -93,6 +120,7 @@ def main() -> None:
         print(f"load average after: {os.getloadavg()[0]:.2f}")
     text = table(args.out)
     write_text_atomic(args.out / "pilots.md", text)
+    plot_curves(args.out)
     print(text)
 
 
