@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from gaher import layout
 from gaher.analysis import cli, formatting, logs, metrics, numbers, statistics, tables
 from gaher.atomic import write_text_atomic
 from gaher.config import ORIGINAL_PARAMS
@@ -164,6 +165,38 @@ def test_load_ga_reads_the_population_files(ga_dir):
     row = best.iloc[0]
     assert (row["experiment"], row["task"], row["ga_seed"], row["generations"]) == ("all", TASK, 0, 2)
     assert {name: row[name] for name in ORIGINAL_PARAMS} == record["params"]
+
+
+def test_load_ga_counts_the_env_steps_of_trained_individuals_only(ga_dir):
+    """Trained individuals count their progress.csv's last env_steps; cache hits and a run that
+    diverged before its first row count nothing; synthetic fitness (the fixture) counts 0."""
+    path = ga_dir / "gen001.assessed.json"
+    data = json.loads(path.read_text())
+    trained = [ind for ind in data["individuals"] if ind["evaluation"] == "train"]
+    assert len(trained) >= 3
+    expected = 0
+    for k, ind in enumerate(trained):
+        run = ga_dir / layout.ga_training_dir(1, ind["index"])
+        if k == 0:
+            ind["status"] = "diverged"  # no progress.csv
+            continue
+        ind["status"] = "ok"
+        run.mkdir(parents=True)
+        steps = 500 * (k + 1)
+        (run / "progress.csv").write_text(f"epoch,env_steps\n1,{steps}\n2,{2 * steps}\n")
+        if k == len(trained) - 1:
+            ind["evaluation"] = "cache"  # a cache hit's copied files are not trainings
+        else:
+            expected += 2 * steps
+    path.write_text(json.dumps(data))
+    progress, _ = logs.load_ga(sorted(ga_dir.glob("gen*.assessed.json")), [ga_dir / "best.json"])
+    assert progress["env_steps_trained"].tolist() == [0, expected]
+
+    # A trained run whose progress.csv is missing is an error naming the file.
+    (ga_dir / layout.ga_training_dir(1, trained[1]["index"]) / "progress.csv").unlink()
+    assert expected > 0
+    with pytest.raises(logs.LogError, match=r"progress\.csv"):
+        logs.load_ga(sorted(ga_dir.glob("gen*.assessed.json")), [ga_dir / "best.json"])
 
 
 # ---------------------------------------------------------------- tables

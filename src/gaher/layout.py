@@ -30,6 +30,8 @@ RUN_FAMILIES: tuple[str, ...] = (TAU_SWEEP, COMPARE)
 """Families of plain trainings: the polyak sweep and the comparison of parameter sets."""
 
 GA_RUN = "ga/{experiment}/{task}/ga{ga_seed}"
+GA_TRAINING = "runs/gen{gen}/ind{ind}"
+"""An individual's training directory, relative to its GA run directory."""
 TAU_SWEEP_RUN = "runs/tau_sweep/{task}/polyak{polyak}/seed{seed}"
 COMPARE_RUN = "runs/compare/{task}/{variant}/seed{seed}"
 COMPARE_SET_RUN = "runs/compare/{task}/{param_set}/seed{seed}"
@@ -44,6 +46,11 @@ class LayoutError(ValueError):
 
 def ga_variant(experiment: str, ga_seed: int) -> str:
     return GA_VARIANT.format(experiment=experiment, ga_seed=ga_seed)
+
+
+def ga_training_dir(generation: int, index: int) -> str:
+    """GA_TRAINING with the generation and index as the workflow writes them (three digits)."""
+    return GA_TRAINING.format(gen=f"{generation:03d}", ind=f"{index:03d}")
 
 
 def polyak_dir(polyak: float) -> str:

@@ -24,9 +24,9 @@ from pathlib import Path
 from gaher.cli import train_argv
 from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
-from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN
+from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_TRAINING
 from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS
-from gaher.layout import RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN, ga_variant, polyak_dir
+from gaher.layout import RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN, ga_training_dir, ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
 from gaher.tasks import TASKS
 
@@ -239,7 +239,7 @@ def ga_run_dirs(experiment, task, ga_seed, generation):
     """The run directory of every individual of one generation, in index order."""
     count = GA_EVALUATIONS[_ga_key(experiment, task, ga_seed)][int(generation)]
     base = ga_dir(experiment, task, ga_seed)
-    return [f"{base}/runs/gen{int(generation):03d}/ind{i:03d}" for i in range(count)]
+    return [f"{base}/{ga_training_dir(int(generation), i)}" for i in range(count)]
 
 
 def compare_tasks():

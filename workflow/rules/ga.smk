@@ -46,14 +46,14 @@ rule ga_evaluate:
     input:
         res(GA_RUN, "gen{gen}.json"),
     output:
-        res(GA_RUN, "runs/gen{gen}/ind{ind}/run.json"),
+        res(GA_RUN, GA_TRAINING, "run.json"),
     params:
         run_dir=run_dir,
         index=ga_evaluate_index,
     log:
-        log_of(GA_RUN, "runs/gen{gen}/ind{ind}"),
+        log_of(GA_RUN, GA_TRAINING),
     benchmark:
-        bench_of(GA_RUN, "runs/gen{gen}/ind{ind}")
+        bench_of(GA_RUN, GA_TRAINING)
     threads: ga_train_threads
     resources:
         runtime=TRAIN_RUNTIME,

@@ -42,5 +42,6 @@ rule paper_pdf:
         analysis_bench("paper/report")
     localrule: True
     shell:
-        "TEXINPUTS={params.texinputs:q}/: latexmk -pdf -interaction=nonstopmode -halt-on-error "
+        # A fixed date (pdfTeX also derives the file /ID from it), so a rebuild gives the same bytes.
+        "SOURCE_DATE_EPOCH=0 FORCE_SOURCE_DATE=1 TEXINPUTS={params.texinputs:q}/: latexmk -pdf -interaction=nonstopmode -halt-on-error "
         "-outdir={params.outdir:q} {input.tex:q} > {log:q} 2>&1"

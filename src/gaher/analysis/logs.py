@@ -33,8 +33,8 @@ RUN_COLUMNS: tuple[str, ...] = (
 CURVE_COLUMNS: tuple[str, ...] = ("family", "task", "variant", "method", "ga_seed", "seed", "polyak", "stop_at",
                                   "epoch", "env_steps", "success")
 GA_PROGRESS_COLUMNS: tuple[str, ...] = (
-    "experiment", "task", "ga_seed", "generation", "individuals", "trained", "cached", "best_fitness",
-    "mean_fitness", "population_mean_fitness", "population_best_fitness", "best_so_far",
+    "experiment", "task", "ga_seed", "generation", "individuals", "trained", "cached", "env_steps_trained",
+    "best_fitness", "mean_fitness", "population_mean_fitness", "population_best_fitness", "best_so_far",
 )
 GA_BEST_COLUMNS: tuple[str, ...] = (
     "experiment", "task", "ga_seed", "id", "generation", "fitness", "epochs_to_threshold",
@@ -159,7 +159,27 @@ def _read_assessed(path: Path) -> dict[str, Any]:
         raise LogError(str(err)) from None
 
 
-def _ga_progress_rows(experiment: str, task: str, ga_seed: int, files: list[dict[str, Any]]) -> list[dict]:
+def _env_steps_trained(ga_dir: Path, data: dict[str, Any]) -> int:
+    """Env steps the generation's trainings ran, each its progress.csv's last row. Cache hits and
+    synthetic fitness train nothing; a run that diverged before its first epoch ended has no rows
+    (its partial epoch is not counted)."""
+    total = 0
+    for ind in data["individuals"]:
+        if ind["evaluation"] != "train" or ind["status"] == "synthetic":
+            continue
+        progress = ga_dir / layout.ga_training_dir(data["generation"], ind["index"]) / "progress.csv"
+        if ind["status"] == "diverged" and not progress.exists():
+            continue
+        try:
+            steps = pd.read_csv(progress, usecols=["env_steps"])["env_steps"]
+        except (OSError, ValueError) as err:
+            raise LogError(f"cannot read the env steps of {progress}: {err}") from None
+        total += int(steps.iloc[-1]) if len(steps) else 0
+    return total
+
+
+def _ga_progress_rows(experiment: str, task: str, ga_seed: int, ga_dir: Path,
+                      files: list[dict[str, Any]]) -> list[dict]:
     rows, best_so_far = [], -np.inf
     for data in sorted(files, key=lambda f: f["generation"]):
         fitness = np.array([ind["fitness"] for ind in data["individuals"]], dtype=float)
@@ -168,7 +188,8 @@ def _ga_progress_rows(experiment: str, task: str, ga_seed: int, files: list[dict
         rows.append({
             "experiment": experiment, "task": task, "ga_seed": ga_seed, "generation": data["generation"],
             "individuals": int(fitness.size), "trained": data["summary"]["trained"],
-            "cached": data["summary"]["cached"], "best_fitness": float(fitness.max()),
+            "cached": data["summary"]["cached"], "env_steps_trained": _env_steps_trained(ga_dir, data),
+            "best_fitness": float(fitness.max()),
             "mean_fitness": float(fitness.mean()), "population_mean_fitness": float(members.mean()),
             "population_best_fitness": float(members.max()), "best_so_far": best_so_far,
         })
@@ -180,7 +201,8 @@ def load_ga(assessed: Iterable[str | os.PathLike[str]],
     """(progress, best) of the GA runs whose genNNN.assessed.json and best.json files are given.
 
     progress: one row per GA run and generation, GA_PROGRESS_COLUMNS (fitness of the generation's
-    individuals, of the population after assessment, and the best so far). best: one row per GA
+    individuals, of the population after assessment, and the best so far; the env steps its
+    trainings ran, read from their progress.csv beside the assessed file). best: one row per GA
     run, GA_BEST_COLUMNS, with the six parameters of its best individual and which were searched.
     """
     by_dir: dict[Path, list[dict[str, Any]]] = {}
@@ -195,7 +217,7 @@ def load_ga(assessed: Iterable[str | os.PathLike[str]],
         config = files[0]["config"]
         task = config["train"].get("task", path_task)
         record = read_json(path)
-        progress.extend(_ga_progress_rows(experiment, task, ga_seed, files))
+        progress.extend(_ga_progress_rows(experiment, task, ga_seed, path.parent, files))
         best_rows.append({
             "experiment": experiment, "task": task, "ga_seed": ga_seed, "id": record["id"],
             "generation": record["generation"], "fitness": record["fitness"],
