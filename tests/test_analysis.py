@@ -334,3 +334,30 @@ def test_params_table_without_ga_runs_says_so():
     shown = tables.params_display(long)
     assert shown.iloc[0, 0] == "no GA run in this config" and len(shown) == 1
     assert "no GA run in this config" in tables.render_markdown(shown)
+
+
+def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
+    progress = pd.DataFrame({
+        "experiment": ["all", "all", "all", "polyak_gamma"], "ga_seed": [0, 0, 1, 0],
+        "trained": [6, 4, 6, 6], "env_steps_trained": [30_000, 10_000, 20_000, 99_999],
+    })
+    best = pd.DataFrame({"experiment": ["all", "all", "polyak_gamma"], "task": ["FetchReach-v4"] * 3,
+                         "ga_seed": [0, 1, 0], "fitness": [0.5, 1.0, 0.25]})
+    held = {"runs": 10, "reached": 9, "epochs_mean": 2.5, "epochs_low": 2.0, "epochs_high": 3.0,
+            "env_steps_mean": 1250.0, "env_steps_low": 1000.0, "env_steps_high": 1500.0}
+    epochs = pd.DataFrame([
+        {"level": "method", "method": "all", **held},
+        {"level": "variant", "method": "all", **{**held, "runs": 5}},
+        {"level": "method", "method": "original", **{**held, "runs": 1}},
+    ])
+    table = tables.ga_study_table([("race", "all", progress, best, epochs)])
+    row = table.iloc[0]
+    assert (row["ga_runs"], row["trainings"], row["env_steps_trained"], row["env_steps_per_ga_run"]) == \
+        (2, 16, 60_000, 30_000)
+    assert (row["best_fitness_mean"], row["best_fitness_min"], row["best_fitness_max"]) == (0.75, 0.5, 1.0)
+    assert (row["runs"], row["reached"], row["epochs_mean"], row["env_steps_high"]) == (10, 9, 2.5, 1500.0)
+    shown = tables.ga_study_display(table).iloc[0]
+    assert shown["Env steps spent (per GA run)"] == "60,000 (30,000)" and shown["Held-out: reached"] == "9/10"
+
+    with pytest.raises(ValueError, match=r"arm 'plain'.*'random'"):
+        tables.ga_study_table([("plain", "random", progress, best, epochs)])

@@ -85,6 +85,24 @@ def _table_epochs(args: argparse.Namespace) -> int:
     return 0
 
 
+def _table_ga_study(args: argparse.Namespace) -> int:
+    arms = []
+    for spec in args.arm:
+        label, sep, rest = spec.partition("=")
+        directory, sep2, experiment = rest.rpartition(":")
+        if not (sep and sep2 and label and directory and experiment):
+            raise LogError(f"--arm {spec!r}: expected LABEL=RESULTS_DIR:EXPERIMENT")
+        tables_dir = Path(directory) / "tables"
+        arms.append((label, experiment, *(tables.read_table(tables_dir / name) for name in
+                                          ("ga_progress.csv", "ga_best.csv", "table_epochs.csv"))))
+
+    def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
+        return tables.ga_study_display(frame)
+
+    _write_table(tables.ga_study_table(arms), display, args.out)
+    return 0
+
+
 def _numbers(args: argparse.Namespace) -> int:
     from gaher.analysis.numbers import numbers_tex, report_numbers
 
@@ -157,6 +175,12 @@ def build_parser() -> argparse.ArgumentParser:
     _bootstrap_args(p)
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_epochs)
+
+    p = sub.add_parser("table-ga-study", help="a GA study's arms side by side: compute spent, best found, held out")
+    p.add_argument("--arm", required=True, action="append",
+                   help="LABEL=RESULTS_DIR:EXPERIMENT, e.g. race=results/ga_study/race:all (once per arm)")
+    p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
+    p.set_defaults(func=_table_ga_study)
 
     p = sub.add_parser("numbers", help="the report's numbers as LaTeX macros")
     for name in ("tau-runs", "compare-runs", "ga-best", "ga-progress", "epochs"):

@@ -177,6 +177,59 @@ def epochs_display(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=EPOCHS_DISPLAY_COLUMNS)
 
 
+GA_STUDY_COLUMNS = ["arm", "experiment", "task", "ga_runs", "trainings", "env_steps_trained",
+                    "env_steps_per_ga_run", "best_fitness_mean", "best_fitness_min", "best_fitness_max",
+                    "runs", "reached", "epochs_mean", "epochs_low", "epochs_high", "env_steps_mean",
+                    "env_steps_low", "env_steps_high"]
+GA_STUDY_DISPLAY_COLUMNS = ["Arm", "GA runs", "Trainings", "Env steps spent (per GA run)",
+                            "Best fitness: mean [min, max]", "Held-out: reached", "Held-out: epochs to threshold",
+                            "Held-out: env steps to threshold"]
+
+
+def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd.DataFrame]]) -> pd.DataFrame:
+    """One row per arm of a GA study (docs/ga.md): what its GA runs spent and what their best gave.
+
+    Each arm is (label, experiment, ga_progress, ga_best, epochs table) from its own results
+    directory. Spent: trainings and env steps over all its GA runs (``env_steps_trained``). Found:
+    the best fitness of each GA run. Held out: the epochs table's row of the experiment pooled over
+    its GA runs (its best parameters trained on the evaluation seeds), mean and interval as there.
+    """
+    rows = []
+    for label, experiment, progress, best, epochs in arms:
+        progress = progress[progress["experiment"] == experiment]
+        best = best[best["experiment"] == experiment]
+        held_out = epochs[(epochs["level"] == "method") & (epochs["method"] == experiment)]
+        if best.empty or len(held_out) != 1:
+            raise ValueError(f"arm {label!r}: its tables hold no GA run of experiment {experiment!r} with "
+                             "held-out runs (is the experiment enabled, and compare on, in its config?)")
+        ga_runs, spent = len(best), int(progress["env_steps_trained"].sum())
+        rows.append({
+            "arm": label, "experiment": experiment, "task": ";".join(sorted(best["task"].unique())),
+            "ga_runs": ga_runs, "trainings": int(progress["trained"].sum()), "env_steps_trained": spent,
+            "env_steps_per_ga_run": spent / ga_runs, "best_fitness_mean": float(best["fitness"].mean()),
+            "best_fitness_min": float(best["fitness"].min()), "best_fitness_max": float(best["fitness"].max()),
+            **{column: held_out[column].iloc[0] for column in GA_STUDY_COLUMNS[10:]},
+        })
+    return pd.DataFrame(rows, columns=GA_STUDY_COLUMNS)
+
+
+def ga_study_display(table: pd.DataFrame) -> pd.DataFrame:
+    rows = []
+    for rec in table.itertuples(index=False):
+        rows.append({
+            "Arm": rec.arm, "GA runs": str(rec.ga_runs), "Trainings": str(rec.trainings),
+            "Env steps spent (per GA run)":
+                f"{fmt_steps(rec.env_steps_trained)} ({fmt_steps(rec.env_steps_per_ga_run)})",
+            "Best fitness: mean [min, max]": fmt_interval(rec.best_fitness_mean, rec.best_fitness_min,
+                                                          rec.best_fitness_max, 3),
+            "Held-out: reached": f"{rec.reached}/{rec.runs}",
+            "Held-out: epochs to threshold": fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1),
+            "Held-out: env steps to threshold": NA if pd.isna(rec.env_steps_mean) else
+            f"{fmt_steps(rec.env_steps_mean)} [{fmt_steps(rec.env_steps_low)}, {fmt_steps(rec.env_steps_high)}]",
+        })
+    return pd.DataFrame(rows, columns=GA_STUDY_DISPLAY_COLUMNS)
+
+
 def render_markdown(frame: pd.DataFrame) -> str:
     """A GitHub-flavoured Markdown table of the string cells of ``frame``."""
     def line(cells: Sequence[str]) -> str:
