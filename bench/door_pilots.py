@@ -61,7 +61,7 @@ def table(out: Path) -> str:
         last = progress[-1]["epoch"]
         train_rows = [r for r in stats if r["epoch"] == last and r["split"] == "train"]
         test_all = next(r for r in stats if r["epoch"] == last and r["split"] == "test" and r["group"] == "all")
-        moved_train = ", ".join(f"{r['group']} {float(r['door_moved']):.2f}" for r in train_rows)
+        moved_train = "; ".join(f"{r['group']} {float(r['door_moved']):.2f}" for r in train_rows)
         curve = " ".join(f"{float(r['test/success_rate']):.2f}" for r in progress)
         design, seed = run.name.rsplit("_seed", 1)
         lines.append(
