@@ -42,10 +42,13 @@ def summarise_curves(curves: pd.DataFrame, family: str, seed: int, n_resamples: 
                      confidence: float) -> pd.DataFrame:
     """Mean curves with intervals per variant (level 'variant'); for compare runs also per method,
     pooled over its GA runs (level 'method', as in the paper's Figures 2b, 3b and 4)."""
+    curves = curves.astype({"ga_seed": "Int64", "polyak": float})
     levels = [curves.assign(level="variant", group=curves["variant"])]
     if family == COMPARE:
-        levels.append(curves.assign(level="method", group=curves["method"], ga_seed=pd.NA, polyak=float("nan")))
-    frame = pd.concat(levels, ignore_index=True).astype({"ga_seed": "Int64"})
+        # Typed like the variant level, so that the all-NA columns do not decide the concat's dtypes.
+        levels.append(curves.assign(level="method", group=curves["method"],
+                                    ga_seed=pd.array([pd.NA] * len(curves), dtype="Int64"), polyak=float("nan")))
+    frame = pd.concat(levels, ignore_index=True)
     return curve_intervals(frame, CURVE_KEYS, seed, n_resamples, confidence)
 
 
