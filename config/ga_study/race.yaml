@@ -1,12 +1,13 @@
 # The GA study (issue: a GA worth its compute), arm "race": the GA of plain.yaml with racing (race_factor 2),
-# with the paper's learning-rate range [0, 1] and a cap where non-learners cost (15 epochs).
+# with learning rates in [0, 0.1] (docs/ga.md: in the paper's [0, 1] not one of 33 trainings learnt) and a cap where non-learners cost (15 epochs).
 # The other arms: plain.yaml (with random search), race.yaml, fine.yaml.
 #   snakemake --cores 2 --configfile config/ga_study/race.yaml
-# Not run yet: about 12 GA runs of 24 FetchReach trainings of up to 15 epochs (a day of 2 cores).
+# About 12 GA runs of 24 FetchReach trainings of up to 15 epochs in all; docs/ga.md says which arms have run.
 results_dir: results/ga_study/race
 scale_note: >-
   GA study: FetchReach-v4, 1 worker, 5 cycles per epoch, GA population 6 x 4 generations over all
-  six parameters in [0, 1], trainings capped at 15 epochs, 3 GA seeds per arm, 5 evaluation seeds
+  six parameters (learning rates in [0, 0.1], the rest in [0, 1]), trainings capped at 15 epochs,
+  3 GA seeds per arm, 5 evaluation seeds
 raw_logs_only: false
 tau_sweep:
   enabled: false
@@ -28,16 +29,16 @@ ga_all:
   ga:
     race_factor: 2.0
     bounds:
-      q_lr: [0.0, 1.0]
-      pi_lr: [0.0, 1.0]
+      q_lr: [0.0, 0.1]
+      pi_lr: [0.0, 0.1]
 random_search:
   enabled: false
   runs:
     - {task: FetchReach-v4, ga_seeds: [0, 1, 2]}
   ga:
     bounds:
-      q_lr: [0.0, 1.0]
-      pi_lr: [0.0, 1.0]
+      q_lr: [0.0, 0.1]
+      pi_lr: [0.0, 0.1]
 compare:
   enabled: true
   tasks: []
