@@ -47,6 +47,8 @@ TASKS: dict[str, TaskSpec] = {
         TaskSpec("FetchPush-v4", _FETCH, ("FetchPush-v4",), horizon=50, n_cycles=50),
         TaskSpec("FetchSlide-v4", _FETCH, ("FetchSlide-v4",), horizon=50, n_cycles=50),
         TaskSpec("FetchPickAndPlace-v4", _FETCH, ("FetchPickAndPlace-v4",), horizon=50, n_cycles=50),
+        # env_version 1: robosuite's OSC_POSE controller at every physics substep (until 2026-12-15);
+        # 2: the gripper on a mocap weld, MuJoCo stepped directly (docs/door.md).
         TaskSpec(
             "DoorOpening-v0", _DOOR, ("test",), horizon=50, n_cycles=50, train_factory_args=("train",),
             env_version="2",

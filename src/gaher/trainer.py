@@ -18,6 +18,7 @@ import sys
 import tempfile
 import time
 import traceback
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -92,13 +93,18 @@ def success_rate(flags: np.ndarray) -> float:
     return int(np.count_nonzero(flags)) / flags.size
 
 
-def progress_csv(rows: list[dict[str, Any]]) -> str:
+def _rows_csv(rows: list[dict[str, Any]], fieldnames: Sequence[str]) -> str:
+    """CSV text of ``rows``, floats as repr so that a re-read gives the same numbers."""
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=PROGRESS_COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(buffer, fieldnames=fieldnames, lineterminator="\n")
     writer.writeheader()
     for row in rows:
         writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
     return buffer.getvalue()
+
+
+def progress_csv(rows: list[dict[str, Any]]) -> str:
+    return _rows_csv(rows, PROGRESS_COLUMNS)
 
 
 class Trainer:
@@ -211,7 +217,7 @@ class Trainer:
     def pop_episode_stats(self) -> dict[str, list[dict[str, Any]]]:
         """Per-episode diagnostics of envs that keep them (DoorOpening), by split; empty otherwise."""
         workers = {"train": self.train_worker, "test": self.test_worker}
-        if self.fine_test_worker is not None:
+        if self.fine_test_worker is not None:  # popped too, so that its episodes do not pile up
             workers["fine_test"] = self.fine_test_worker
         return {
             split: [s for env in worker.envs for s in env.pop_episode_stats()]
@@ -244,12 +250,7 @@ def summarise_episode_stats(epoch: int, split: str, stats: list[dict[str, Any]])
 
 
 def episode_stats_csv(rows: list[dict[str, Any]]) -> str:
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
-    return buffer.getvalue()
+    return _rows_csv(rows, list(rows[0]))
 
 
 def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
@@ -268,8 +269,9 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
         # Inside the try: a failure here too leaves a run.json with status 'error'.
         torch.set_num_threads(cfg.threads)
         record.versions, record.git_commit = versions(), git_commit()
-        if get_task(cfg.task).env_version:
-            record.versions["env"] = get_task(cfg.task).env_version
+        env_version = get_task(cfg.task).env_version
+        if env_version:
+            record.versions["env"] = env_version
         trainer = Trainer(cfg)
         env_steps = episodes = updates = cycles = 0
         fine_rows: list[tuple[int, int, float]] = []

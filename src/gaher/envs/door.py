@@ -33,11 +33,6 @@ with contextlib.redirect_stderr(io.StringIO()):
 HORIZON: int = get_task("DoorOpening-v0").horizon
 """Steps per episode; the task registry owns it so that trainer and env agree."""
 
-ENV_VERSION: str = get_task("DoorOpening-v0").env_version
-"""Recorded in run.json (the registry owns it). 1: robosuite's OSC_POSE controller at every physics
-substep (until 2026-12-15); 2: the gripper driven by a mocap weld, MuJoCo stepped directly, and the
-training episodes' design below (docs/door.md)."""
-
 CONTROL_FREQ: int = 20
 """Actions per second: robosuite's default."""
 
