@@ -1,0 +1,62 @@
+"""How far a GA study arm has got, also while its GA runs are unfinished (no best.json yet).
+
+Per GA run and generation: the generation's epoch cap (racing), its trainings that have finished
+out of those it plans (cache hits train nothing), how many of them reached the threshold, and the
+env steps they ran (each one's last progress row, as ga_progress.csv's env_steps_trained counts a
+finished GA run). Finished GA runs are better read from the workflow's tables/ga_progress.csv.
+
+    python bench/ga_study_progress.py results/ga_study/race results/ga_study/plain
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from pathlib import Path
+
+from gaher.layout import ga_training_dir
+from gaher.records import read_json_object
+
+
+def generation_rows(ga_dir: Path) -> list[dict[str, object]]:
+    rows = []
+    for population_file in sorted(ga_dir.glob("gen[0-9][0-9][0-9].json")):
+        population = read_json_object(population_file)
+        generation = population["generation"]
+        planned = finished = reached = env_steps = 0
+        for ind in population["individuals"]:
+            if ind["evaluation"] != "train":
+                continue
+            planned += 1
+            run = ga_dir / ga_training_dir(generation, ind["index"])
+            if not (run / "run.json").is_file():
+                continue
+            finished += 1
+            reached += read_json_object(run / "run.json").get("epochs_to_threshold") is not None
+            with (run / "progress.csv").open(newline="") as handle:
+                progress = list(csv.DictReader(handle))
+            env_steps += int(progress[-1]["env_steps"]) if progress else 0
+        rows.append({"ga_run": ga_dir.name, "generation": generation, "epoch_cap": population.get("epoch_cap"),
+                     "trainings": f"{finished} of {planned}", "reached": reached, "env_steps": env_steps})
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("results_dirs", nargs="+", type=Path, help="an arm's results directory, one or more")
+    parser.add_argument("--experiment", default="all")
+    parser.add_argument("--task", default="FetchReach-v4")
+    args = parser.parse_args()
+    for results_dir in args.results_dirs:
+        rows = [row for ga_dir in sorted((results_dir / "ga" / args.experiment / args.task).glob("ga*"))
+                for row in generation_rows(ga_dir)]
+        print(f"{results_dir}\n\n| GA run | generation | epoch cap | trainings | reached 0.85 | env steps |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: |")
+        for row in rows:
+            print(f"| {row['ga_run']} | {row['generation']} | {row['epoch_cap'] or 'none'} | {row['trainings']} "
+                  f"| {row['reached']} | {row['env_steps']:,} |")
+        print(f"\ntotal env steps {sum(int(row['env_steps']) for row in rows):,}\n")
+
+
+if __name__ == "__main__":
+    main()
