@@ -7,6 +7,7 @@ its numba cache (compiled once per machine, on first use), the second is a plain
 
     python bench/door_speed.py                    # 5 repeats x 10 episodes of T = 50 steps
     python bench/door_speed.py --repeats 3 --episodes 4
+    python bench/door_speed.py --profile 1000     # cProfile of 1,000 steps (a reset every T) instead
 """
 
 from __future__ import annotations
@@ -45,12 +46,35 @@ def time_episodes(env: DoorOpeningEnv, episodes: int, rng: np.random.Generator) 
     return steps / wall, steps / cpu, resets
 
 
+def profile(steps: int, seed: int) -> None:
+    """cProfile of ``steps`` uniformly random steps with a reset every T, by own time."""
+    import cProfile
+    import pstats
+
+    env = DoorOpeningEnv()
+    env.reset(seed=seed)
+    actions = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(steps, 4))
+    profiler = cProfile.Profile()
+    profiler.enable()
+    for t, action in enumerate(actions):
+        if t % HORIZON == 0:
+            env.reset()
+        env.step(action)
+    profiler.disable()
+    env.close()
+    pstats.Stats(profiler).sort_stats("tottime").print_stats(8)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=10, help="episodes of T steps per repeat")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--profile", type=int, metavar="STEPS", help="print a cProfile of STEPS steps and stop")
     args = parser.parse_args(argv)
+    if args.profile:
+        profile(args.profile, args.seed)
+        return
 
     start = time.perf_counter()
     env = DoorOpeningEnv()
