@@ -317,6 +317,31 @@ def test_cli_from_raw_logs_to_figures_tables_and_numbers(tmp_path, compare_runs,
         assert (t / name).read_bytes()[:5] == b"%PDF-"
     assert not list(t.glob(".*.tmp")), "a temporary file was left behind"
 
+    # The GA study's commands read an arm's tables directory under the workflow's names.
+    arm = t / "arm" / "tables"
+    arm.mkdir(parents=True)
+    for made, name in (("ga_progress.csv", "ga_progress.csv"), ("ga_best.csv", "ga_best.csv"),
+                       ("e.csv", "table_epochs.csv"), ("summary_compare.csv", "curve_summary_compare.csv")):
+        (arm / name).write_bytes((t / made).read_bytes())
+    arms = ["--arm", f"a={arm.parent}:all", "--arm", f"b={arm.parent}:all"]
+    assert cli.main(["table-ga-study", *arms, "--out", f"{t}/study.md"]) == 0
+    assert cli.main(["plot-ga-study", *arms, "--scale-note", "tiny", "--out", f"{t}/study.png"]) == 0
+    study = (t / "study.md").read_text()
+    assert "| a | 1 |" in study and "| b | 1 |" in study
+    assert (t / "study.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert cli.main(["plot-ga-study", "--arm", f"a={arm.parent}", "--scale-note", "x",
+                     "--out", f"{t}/bad.png"]) == 2
+
+
+def test_ga_study_spent_sums_each_ga_run_of_the_arm_and_names_an_arm_without_runs():
+    progress = pd.DataFrame({"experiment": ["all", "all", "all", "random"], "ga_seed": [0, 0, 1, 0],
+                             "trained": [6, 5, 6, 6], "env_steps_trained": [38_500, 10_000, 45_000, 7]})
+    spent = tables.ga_study_spent([("race", "all", progress)])
+    assert spent[["ga_seed", "trained", "env_steps_trained"]].values.tolist() == [[0, 11, 48_500], [1, 6, 45_000]]
+    assert set(spent["arm"]) == {"race"}
+    with pytest.raises(ValueError, match=r"arm 'fine'.*'env'"):
+        tables.ga_study_spent([("fine", "env", progress)])
+
 
 def test_cli_reports_bad_input_with_exit_code_2(tmp_path, capsys):
     code = cli.main(["aggregate-runs", "--family", "compare", "--runs", str(tmp_path / "missing"),
@@ -342,7 +367,8 @@ def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
         "trained": [6, 4, 6, 6], "env_steps_trained": [30_000, 10_000, 20_000, 99_999],
     })
     best = pd.DataFrame({"experiment": ["all", "all", "polyak_gamma"], "task": ["FetchReach-v4"] * 3,
-                         "ga_seed": [0, 1, 0], "fitness": [0.5, 1.0, 0.25]})
+                         "ga_seed": [0, 1, 0], "fitness": [0.5, 1.0, 0.25],
+                         "env_steps_to_threshold": [1000.0, float("nan"), 500.0]})
     held = {"runs": 10, "reached": 9, "epochs_mean": 2.5, "epochs_low": 2.0, "epochs_high": 3.0,
             "env_steps_mean": 1250.0, "env_steps_low": 1000.0, "env_steps_high": 1500.0}
     epochs = pd.DataFrame([
@@ -355,9 +381,13 @@ def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
     assert (row["ga_runs"], row["trainings"], row["env_steps_trained"], row["env_steps_per_ga_run"]) == \
         (2, 16, 60_000, 30_000)
     assert (row["best_fitness_mean"], row["best_fitness_min"], row["best_fitness_max"]) == (0.75, 0.5, 1.0)
+    # GA run 1's best never reached the threshold: one learner of two, its env steps alone.
+    assert (row["best_learners"], row["best_env_steps_mean"], row["best_env_steps_max"]) == (1, 1000.0, 1000.0)
     assert (row["runs"], row["reached"], row["epochs_mean"], row["env_steps_high"]) == (10, 9, 2.5, 1500.0)
     shown = tables.ga_study_display(table).iloc[0]
     assert shown["Env steps spent (per GA run)"] == "60,000 (30,000)" and shown["Held-out: reached"] == "9/10"
+    assert shown["Best reached the threshold (GA runs)"] == "1/2"
+    assert shown["Best: env steps to threshold, training seed"] == "1,000 [1,000, 1,000]"
 
     with pytest.raises(ValueError, match=r"arm 'plain'.*'random'"):
         tables.ga_study_table([("plain", "random", progress, best, epochs)])

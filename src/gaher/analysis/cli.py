@@ -88,21 +88,44 @@ def _table_epochs(args: argparse.Namespace) -> int:
     return 0
 
 
-def _table_ga_study(args: argparse.Namespace) -> int:
+def _study_arms(specs: list[str]) -> list[tuple[str, str, Path]]:
+    """``--arm LABEL=RESULTS_DIR:EXPERIMENT`` -> (label, experiment, the arm's tables directory)."""
     arms = []
-    for spec in args.arm:
+    for spec in specs:
         label, sep, rest = spec.partition("=")
         directory, sep2, experiment = rest.rpartition(":")
         if not (sep and sep2 and label and directory and experiment):
             raise LogError(f"--arm {spec!r}: expected LABEL=RESULTS_DIR:EXPERIMENT")
-        tables_dir = Path(directory) / "tables"
-        arms.append((label, experiment, *(tables.read_table(tables_dir / name) for name in
-                                          ("ga_progress.csv", "ga_best.csv", "table_epochs.csv"))))
+        arms.append((label, experiment, Path(directory) / "tables"))
+    return arms
+
+
+def _table_ga_study(args: argparse.Namespace) -> int:
+    arms = [(label, experiment, *(tables.read_table(tables_dir / name) for name in
+                                  ("ga_progress.csv", "ga_best.csv", "table_epochs.csv")))
+            for label, experiment, tables_dir in _study_arms(args.arm)]
 
     def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
         return tables.ga_study_display(frame)
 
     _write_table(tables.ga_study_table(arms), display, args.out)
+    return 0
+
+
+def _plot_ga_study(args: argparse.Namespace) -> int:
+    from gaher.analysis import plots
+
+    for path in args.out:
+        if path.suffix not in (".pdf", ".png"):
+            raise LogError(f"{path}: a figure is written as .pdf or .png")
+    arms = _study_arms(args.arm)
+    spent = tables.ga_study_spent([(label, experiment, tables.read_table(tables_dir / "ga_progress.csv"))
+                                   for label, experiment, tables_dir in arms])
+    held_out = pd.concat([summary[summary["level"] == "method"].assign(arm=label)
+                          for label, _, tables_dir in arms
+                          for summary in [tables.read_table(tables_dir / "curve_summary_compare.csv")]],
+                         ignore_index=True)
+    plots.save_figure(plots.plot_ga_study(spent, held_out, args.scale_note), args.out)
     return 0
 
 
@@ -184,6 +207,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="LABEL=RESULTS_DIR:EXPERIMENT, e.g. race=results/ga_study/race:all (once per arm)")
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_ga_study)
+
+    p = sub.add_parser("plot-ga-study", help="a GA study's arms: env steps spent per GA run, the bests held out")
+    p.add_argument("--arm", required=True, action="append", help="as table-ga-study's")
+    p.add_argument("--scale-note", required=True, help="the arms' scale_note, shown in the title")
+    p.add_argument("--out", required=True, type=Path, action="append", help=".pdf or .png")
+    p.set_defaults(func=_plot_ga_study)
 
     p = sub.add_parser("numbers", help="the report's numbers as LaTeX macros")
     for name in ("tau-runs", "compare-runs", "ga-best", "ga-progress", "epochs"):

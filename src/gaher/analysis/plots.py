@@ -245,3 +245,42 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
     runs = count_text(progress.groupby(["experiment", "task"])["ga_seed"].nunique())
     _title(fig, f"{title}: fitness per generation, {runs} GA runs per panel (one training seed each)", scale_note)
     return fig
+
+
+def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) -> Figure:
+    """The GA study (docs/ga.md), one figure: (a) env steps each GA run of each arm spent, (b) each
+    arm's bests trained on the held-out seeds (pooled over its GA runs) beside the original parameters.
+
+    ``spent``: ``tables.ga_study_spent``. ``held_out``: curve summaries at the method level, with an
+    ``arm`` column (the original parameters' line taken from the first arm that has it).
+    """
+    fig, axes = _grid(1, 2)
+    ax_spent, ax_held = axes[0]
+    arms = list(dict.fromkeys(spent["arm"]))
+    for i, arm in enumerate(arms):
+        runs = spent[spent["arm"] == arm]
+        # Side by side rather than on top of each other: GA runs that spent the same show as many dots.
+        offsets = [0.08 * (j - (len(runs) - 1) / 2) for j in range(len(runs))]
+        ax_spent.scatter([i + o for o in offsets], runs["env_steps_trained"], color=f"C{i % 10}", zorder=3)
+        ax_spent.hlines(runs["env_steps_trained"].mean(), i - 0.3, i + 0.3, color=f"C{i % 10}")
+    ax_spent.set_xticks(range(len(arms)), arms)
+    ax_spent.set_ylim(bottom=0)
+    ax_spent.set_ylabel("env steps spent per GA run (dot), mean (bar)")
+    ax_spent.set_title("(a) compute spent by each GA run", fontsize=10)
+    ax_spent.grid(alpha=0.3, axis="y")
+
+    original = held_out[held_out["group"] == ORIGINAL]
+    if not original.empty:
+        first = original[original["arm"] == original["arm"].iloc[0]]
+        _curve(ax_held, first, "epochs", METHOD_LABELS[ORIGINAL], **_ORIGINAL_STYLE)
+    for i, arm in enumerate(arms):
+        experiment = spent.loc[spent["arm"] == arm, "experiment"].iloc[0]
+        line = held_out[(held_out["arm"] == arm) & (held_out["group"] == experiment)]
+        _curve(ax_held, line, "epochs", f"{arm}: best of each GA run", color=f"C{i % 10}")
+    _style_axes(ax_held, "epochs", "(b) the bests on the held-out seeds", _threshold(held_out))
+    ax_held.legend(fontsize=7, loc="lower right")
+    seeds = count_text(held_out.groupby(["arm", "group"])["n"].max())
+    coverage = ", ".join(fmt_number(100 * c, 1) for c in sorted(held_out["confidence"].unique()))
+    _title(fig, f"GA study: compute spent per arm; held-out test success vs epoch, mean over {seeds} "
+           f"trainings per line, {coverage}% bootstrap interval", scale_note)
+    return fig

@@ -179,11 +179,14 @@ def epochs_display(table: pd.DataFrame) -> pd.DataFrame:
 
 GA_STUDY_COLUMNS = ["arm", "experiment", "task", "ga_runs", "trainings", "env_steps_trained",
                     "env_steps_per_ga_run", "best_fitness_mean", "best_fitness_min", "best_fitness_max",
+                    "best_learners", "best_env_steps_mean", "best_env_steps_min", "best_env_steps_max",
                     "runs", "reached", "epochs_mean", "epochs_low", "epochs_high", "env_steps_mean",
                     "env_steps_low", "env_steps_high"]
+_HELD_OUT_COLUMNS = GA_STUDY_COLUMNS[14:]
 GA_STUDY_DISPLAY_COLUMNS = ["Arm", "GA runs", "Trainings", "Env steps spent (per GA run)",
-                            "Best fitness: mean [min, max]", "Held-out: reached", "Held-out: epochs to threshold",
-                            "Held-out: env steps to threshold"]
+                            "Best fitness: mean [min, max]", "Best reached the threshold (GA runs)",
+                            "Best: env steps to threshold, training seed", "Held-out: reached",
+                            "Held-out: epochs to threshold", "Held-out: env steps to threshold"]
 
 
 def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd.DataFrame]]) -> pd.DataFrame:
@@ -191,8 +194,10 @@ def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd
 
     Each arm is (label, experiment, ga_progress, ga_best, epochs table) from its own results
     directory. Spent: trainings and env steps over all its GA runs (``env_steps_trained``). Found:
-    the best fitness of each GA run. Held out: the epochs table's row of the experiment pooled over
-    its GA runs (its best parameters trained on the evaluation seeds), mean and interval as there.
+    the best fitness of each GA run, and, in a unit that arms with different fitnesses share, how
+    many bests reached the threshold on the GA's training seed and their env steps to it. Held
+    out: the epochs table's row of the experiment pooled over its GA runs (its best parameters
+    trained on the evaluation seeds), mean and interval as there.
     """
     rows = []
     for label, experiment, progress, best, epochs in arms:
@@ -203,14 +208,30 @@ def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd
             raise ValueError(f"arm {label!r}: its tables hold no GA run of experiment {experiment!r} with "
                              "held-out runs (is the experiment enabled, and compare on, in its config?)")
         ga_runs, spent = len(best), int(progress["env_steps_trained"].sum())
+        learners = best["env_steps_to_threshold"].dropna()
         rows.append({
             "arm": label, "experiment": experiment, "task": ";".join(sorted(best["task"].unique())),
             "ga_runs": ga_runs, "trainings": int(progress["trained"].sum()), "env_steps_trained": spent,
             "env_steps_per_ga_run": spent / ga_runs, "best_fitness_mean": float(best["fitness"].mean()),
             "best_fitness_min": float(best["fitness"].min()), "best_fitness_max": float(best["fitness"].max()),
-            **{column: held_out[column].iloc[0] for column in GA_STUDY_COLUMNS[10:]},
+            "best_learners": len(learners), "best_env_steps_mean": learners.mean(),
+            "best_env_steps_min": learners.min(), "best_env_steps_max": learners.max(),
+            **{column: held_out[column].iloc[0] for column in _HELD_OUT_COLUMNS},
         })
     return pd.DataFrame(rows, columns=GA_STUDY_COLUMNS)
+
+
+def ga_study_spent(arms: Sequence[tuple[str, str, pd.DataFrame]]) -> pd.DataFrame:
+    """Trainings and env steps each GA run of each arm spent: (label, experiment, ga_progress) in,
+    one row per arm and GA run out (the dots of the study figure)."""
+    frames = []
+    for label, experiment, progress in arms:
+        runs = progress[progress["experiment"] == experiment]
+        if runs.empty:
+            raise ValueError(f"arm {label!r}: its ga_progress holds no GA run of experiment {experiment!r}")
+        spent = runs.groupby("ga_seed", sort=True)[["trained", "env_steps_trained"]].sum().reset_index()
+        frames.append(spent.assign(arm=label, experiment=experiment))
+    return pd.concat(frames, ignore_index=True)[["arm", "experiment", "ga_seed", "trained", "env_steps_trained"]]
 
 
 def ga_study_display(table: pd.DataFrame) -> pd.DataFrame:
@@ -222,12 +243,20 @@ def ga_study_display(table: pd.DataFrame) -> pd.DataFrame:
                 f"{fmt_steps(rec.env_steps_trained)} ({fmt_steps(rec.env_steps_per_ga_run)})",
             "Best fitness: mean [min, max]": fmt_interval(rec.best_fitness_mean, rec.best_fitness_min,
                                                           rec.best_fitness_max, 3),
+            "Best reached the threshold (GA runs)": f"{rec.best_learners}/{rec.ga_runs}",
+            "Best: env steps to threshold, training seed": _steps_interval(rec.best_env_steps_mean,
+                                                                          rec.best_env_steps_min,
+                                                                          rec.best_env_steps_max),
             "Held-out: reached": f"{rec.reached}/{rec.runs}",
             "Held-out: epochs to threshold": fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1),
-            "Held-out: env steps to threshold": NA if pd.isna(rec.env_steps_mean) else
-            f"{fmt_steps(rec.env_steps_mean)} [{fmt_steps(rec.env_steps_low)}, {fmt_steps(rec.env_steps_high)}]",
+            "Held-out: env steps to threshold": _steps_interval(rec.env_steps_mean, rec.env_steps_low,
+                                                                rec.env_steps_high),
         })
     return pd.DataFrame(rows, columns=GA_STUDY_DISPLAY_COLUMNS)
+
+
+def _steps_interval(mean: float, low: float, high: float) -> str:
+    return NA if pd.isna(mean) else f"{fmt_steps(mean)} [{fmt_steps(low)}, {fmt_steps(high)}]"
 
 
 def render_markdown(frame: pd.DataFrame) -> str:
