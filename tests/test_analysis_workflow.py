@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 
+import pytest
 from data.analysis.fake_logs import SNAKEMAKE, workflow_paths, write_fake_tree
 from data.workflow_copy import REPO, copy_workflow
 
@@ -80,3 +81,22 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
         assert (results / rel).stat().st_size > 0, rel
     epochs = (results / "tables/table_epochs.md").read_text()
     assert "FetchPush-v4 | original (baselines)" in epochs and "FetchPush-v4 | paper's Table 1 (GA-found)" in epochs
+
+
+@pytest.mark.parametrize("arm", ["race"])
+def test_each_ga_study_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm):
+    """config/ga_study/logs.yaml over a copy of an arm's committed raw logs: analysis jobs only, and
+    the tables the study's table is made from come out as committed, byte for byte."""
+    wf = copy_workflow(tmp_path / "wf")
+    committed = REPO / "results" / "ga_study" / arm
+    results = tmp_path / f"{arm} results"
+    for raw in ("ga", "runs"):
+        shutil.copytree(committed / raw, results / raw)
+    override = tmp_path / "here.yaml"
+    override.write_text(f"results_dir: {results}\n")
+    configs = [str(wf / f"config/ga_study/{arm}.yaml"), str(wf / "config/ga_study/logs.yaml"), str(override)]
+    planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
+    assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
+    snakemake(wf, "--configfile", *configs, "--omit-from", "paper_pdf")
+    for name in ("ga_progress.csv", "ga_best.csv", "table_epochs.csv", "curve_summary_compare.csv"):
+        assert (results / "tables" / name).read_bytes() == (committed / "tables" / name).read_bytes(), name
