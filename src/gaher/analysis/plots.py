@@ -247,6 +247,9 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
     return fig
 
 
+_ARM_LINESTYLES = ("-", (0, (5, 3)), (0, (1, 2)), "-.")
+
+
 def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) -> Figure:
     """The GA study (docs/ga.md), one figure: (a) env steps each GA run of each arm spent, (b) each
     arm's bests trained on the held-out seeds (pooled over its GA runs) beside the original parameters.
@@ -276,9 +279,11 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
     for i, arm in enumerate(arms):
         experiment = spent.loc[spent["arm"] == arm, "experiment"].iloc[0]
         line = held_out[(held_out["arm"] == arm) & (held_out["group"] == experiment)]
-        _curve(ax_held, line, "epochs", f"{arm}: best of each GA run", color=f"C{i % 10}")
+        # A line style per arm too: arms whose GA runs found the same bests draw the same curve.
+        _curve(ax_held, line, "epochs", f"{arm}: the best of each run", color=f"C{i % 10}",
+               linestyle=_ARM_LINESTYLES[i % len(_ARM_LINESTYLES)])
     _style_axes(ax_held, "epochs", "(b) the bests on the held-out seeds", _threshold(held_out))
-    ax_held.legend(fontsize=7, loc="lower right")
+    ax_held.legend(fontsize=7, loc="upper left")
     seeds = count_text(held_out.groupby(["arm", "group"])["n"].max())
     coverage = ", ".join(fmt_number(100 * c, 1) for c in sorted(held_out["confidence"].unique()))
     _title(fig, f"GA study: compute spent per arm; held-out test success vs epoch, mean over {seeds} "
