@@ -83,7 +83,7 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
     assert "FetchPush-v4 | original (baselines)" in epochs and "FetchPush-v4 | paper's Table 1 (GA-found)" in epochs
 
 
-@pytest.mark.parametrize("arm", ["plain", "race"])
+@pytest.mark.parametrize("arm", ["plain", "race", "fine"])
 def test_each_ga_study_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm):
     """config/ga_study/logs.yaml over a copy of an arm's committed raw logs: analysis jobs only, and
     the tables the study's table is made from come out as committed, byte for byte."""
