@@ -1,12 +1,12 @@
 """How far a GA study arm has got, also while its GA runs are unfinished (no best.json yet).
 
-Per GA run and generation: the generation's epoch cap (racing), its trainings that have finished
-out of those it plans (cache hits train nothing), how many of them reached the threshold, and the
-env steps they ran (each one's last progress row, as ga_progress.csv's env_steps_trained counts a
-finished GA run). Finished GA runs are better read from the workflow's tables/ga_progress.csv,
-except for what that table leaves out: the env steps the trainings' tests ran (every epoch's test,
-and every finer test of fitness env_steps: test episodes x horizon) and their wall time (run.json's
-wall_s, which the machine's load inflates).
+Per GA run and generation, then summed per GA run: the generation's epoch cap (racing), its
+trainings that have finished out of those it plans (cache hits train nothing), how many of them
+reached the threshold, and the env steps they ran (each one's last progress row, as
+ga_progress.csv's env_steps_trained counts a finished GA run). Finished GA runs are better read
+from the workflow's tables/ga_progress.csv, except for what that table leaves out: the env steps
+the trainings' tests ran (every epoch's test, and every finer test of fitness env_steps: test
+episodes x horizon) and their wall time (run.json's wall_s, which the machine's load inflates).
 
     python bench/ga_study_progress.py results/ga_study/race results/ga_study/plain
 """
@@ -77,6 +77,14 @@ def main() -> None:
         for row in rows:
             print(f"| {row['ga_run']} | {row['generation']} | {row['epoch_cap'] or 'none'} | {row['trainings']} "
                   f"| {row['reached']} | {row['env_steps']:,} | {row['test_env_steps']:,} | {row['wall_s']:,.0f} |")
+        print("\n| GA run | trainings | reached 0.85 | env steps | test env steps | wall s |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: |")
+        for ga_run in dict.fromkeys(row["ga_run"] for row in rows):
+            runs = [row for row in rows if row["ga_run"] == ga_run]
+            trained = sum(int(str(row["trainings"]).split(" of ")[0]) for row in runs)
+            print(f"| {ga_run} | {trained} | {sum(row['reached'] for row in runs)} "
+                  f"| {sum(row['env_steps'] for row in runs):,} | {sum(row['test_env_steps'] for row in runs):,} "
+                  f"| {sum(row['wall_s'] for row in runs):,.0f} |")
         totals = {key: sum(row[key] for row in rows) for key in ("env_steps", "test_env_steps", "wall_s")}
         print(f"\ntotal env steps {totals['env_steps']:,}, test env steps {totals['test_env_steps']:,}, "
               f"wall s {totals['wall_s']:,.0f}\n")

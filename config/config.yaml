@@ -42,6 +42,13 @@ ga:
   train_seed: 0
   bounds: {}
   fixed: {}
+  # Racing (race_factor), the finer fitness (fitness: env_steps, fine_test_cycles) and random
+  # search (the random_search block) are ours, and this default uses none of them: it runs the
+  # paper's GA, so that its figures are the paper's procedure at a small scale and its committed
+  # results/reference stays reproducible. The GA study (config/ga_study/, docs/ga.md) found
+  # none worth switching on at small scale: racing saved 17% of the env steps, the finer fitness
+  # changed no selection at 2.3 times the wall time, and random search (the control) found at
+  # least as much as the GA.
   train:
     # The fitness only needs the first epoch at stop_at; a never-converging individual costs
     # at most this many epochs (fitness resolution 1/1 .. 1/5).

@@ -25,6 +25,7 @@ train:
   precision: fp32
   threads: 4              # one job = the paper's 4 CPUs
 
+# The paper's GA: racing, the finer fitness and random search (docs/ga.md) stay off here.
 ga:
   scheme: generational
   population_size: 30

@@ -2,7 +2,7 @@
 # with learning rates in [0, 0.1] (docs/ga.md: in the paper's [0, 1] not one of 33 trainings learnt) and a cap where non-learners cost (15 epochs), and
 # random search with the same budget beside it. The other arms: race.yaml, fine.yaml.
 #   snakemake --cores 2 --configfile config/ga_study/plain.yaml
-# About 12 GA runs of 24 FetchReach trainings of up to 15 epochs in all; docs/ga.md says which arms have run.
+# About 12 GA runs of 24 FetchReach trainings of up to 15 epochs in all; docs/ga.md has the study's results; results/ga_study/<arm> its raw logs.
 results_dir: results/ga_study/plain
 scale_note: >-
   GA study: FetchReach-v4, 1 worker, 5 cycles per epoch, GA population 6 x 4 generations over all
