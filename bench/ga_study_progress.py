@@ -57,7 +57,7 @@ def generation_rows(ga_dir: Path) -> list[dict[str, object]]:
                 progress = list(csv.DictReader(handle))
             env_steps += int(progress[-1]["env_steps"]) if progress else 0
         rows.append({"ga_run": ga_dir.name, "generation": generation, "epoch_cap": population.get("epoch_cap"),
-                     "trainings": f"{finished} of {planned}", "reached": reached, "env_steps": env_steps,
+                     "finished": finished, "planned": planned, "reached": reached, "env_steps": env_steps,
                      "test_env_steps": test_steps, "wall_s": wall_s})
     return rows
 
@@ -75,14 +75,14 @@ def main() -> None:
               "| test env steps | wall s |")
         print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
         for row in rows:
-            print(f"| {row['ga_run']} | {row['generation']} | {row['epoch_cap'] or 'none'} | {row['trainings']} "
+            print(f"| {row['ga_run']} | {row['generation']} | {row['epoch_cap'] or 'none'} "
+                  f"| {row['finished']} of {row['planned']} "
                   f"| {row['reached']} | {row['env_steps']:,} | {row['test_env_steps']:,} | {row['wall_s']:,.0f} |")
         print("\n| GA run | trainings | reached 0.85 | env steps | test env steps | wall s |")
         print("| --- | ---: | ---: | ---: | ---: | ---: |")
         for ga_run in dict.fromkeys(row["ga_run"] for row in rows):
             runs = [row for row in rows if row["ga_run"] == ga_run]
-            trained = sum(int(str(row["trainings"]).split(" of ")[0]) for row in runs)
-            print(f"| {ga_run} | {trained} | {sum(row['reached'] for row in runs)} "
+            print(f"| {ga_run} | {sum(row['finished'] for row in runs)} | {sum(row['reached'] for row in runs)} "
                   f"| {sum(row['env_steps'] for row in runs):,} | {sum(row['test_env_steps'] for row in runs):,} "
                   f"| {sum(row['wall_s'] for row in runs):,.0f} |")
         totals = {key: sum(row[key] for row in rows) for key in ("env_steps", "test_env_steps", "wall_s")}

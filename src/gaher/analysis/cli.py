@@ -112,18 +112,21 @@ def _table_ga_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_figure_paths(paths: list[Path]) -> None:
+    for path in paths:
+        if path.suffix not in (".pdf", ".png"):
+            raise LogError(f"{path}: a figure is written as .pdf or .png")
+
+
 def _plot_ga_study(args: argparse.Namespace) -> int:
     from gaher.analysis import plots
 
-    for path in args.out:
-        if path.suffix not in (".pdf", ".png"):
-            raise LogError(f"{path}: a figure is written as .pdf or .png")
+    _check_figure_paths(args.out)
     arms = _study_arms(args.arm)
     spent = tables.ga_study_spent([(label, experiment, tables.read_table(tables_dir / "ga_progress.csv"))
                                    for label, experiment, tables_dir in arms])
-    held_out = pd.concat([summary[summary["level"] == "method"].assign(arm=label)
-                          for label, _, tables_dir in arms
-                          for summary in [tables.read_table(tables_dir / "curve_summary_compare.csv")]],
+    summaries = [(label, tables.read_table(tables_dir / "curve_summary_compare.csv")) for label, _, tables_dir in arms]
+    held_out = pd.concat([summary[summary["level"] == "method"].assign(arm=label) for label, summary in summaries],
                          ignore_index=True)
     plots.save_figure(plots.plot_ga_study(spent, held_out, args.scale_note), args.out)
     return 0
@@ -143,9 +146,7 @@ def _numbers(args: argparse.Namespace) -> int:
 def _plot(args: argparse.Namespace) -> int:
     from gaher.analysis import plots
 
-    for path in [*args.out, *getattr(args, "env_steps_out", [])]:
-        if path.suffix not in (".pdf", ".png"):
-            raise LogError(f"{path}: a figure is written as .pdf or .png")
+    _check_figure_paths([*args.out, *getattr(args, "env_steps_out", [])])
     table = tables.read_table(args.table)
     if args.command == "plot-ga-progress":
         plots.save_figure(plots.plot_ga_progress(table, args.scale_note), args.out)

@@ -33,6 +33,11 @@ def fmt_steps(value: float) -> str:
     return NA if pd.isna(value) else f"{value:,.0f}"
 
 
+def fmt_steps_interval(mean: float, low: float, high: float) -> str:
+    """'1,250 [1,000, 1,500]': env steps with their interval; 'n/a' when there is no mean."""
+    return NA if pd.isna(mean) else f"{fmt_steps(mean)} [{fmt_steps(low)}, {fmt_steps(high)}]"
+
+
 def count_text(counts: Iterable[int]) -> str:
     """'3' when every group has 3, '2 to 3' when they differ, 'n/a' with no groups."""
     values = sorted(set(int(c) for c in counts))

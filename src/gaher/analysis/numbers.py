@@ -11,7 +11,7 @@ from collections.abc import Iterable
 
 import pandas as pd
 
-from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, fmt_steps, tex_escape
+from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, fmt_steps_interval, tex_escape
 from gaher.layout import GA_EXPERIMENTS
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import FOLLOWUP_CITATION, FOLLOWUP_EPOCHS, PAPER_CITATION, task_family
@@ -80,9 +80,8 @@ def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: 
             rec = row.iloc[0]
             numbers["Epochs" + name] = fmt_interval(rec["epochs_mean"], rec["epochs_low"], rec["epochs_high"], 1)
             numbers["Reached" + name] = f"{rec['reached']}/{rec['runs']}"
-            numbers["Steps" + name] = (NA if pd.isna(rec["env_steps_mean"]) else
-                                       f"{fmt_steps(rec['env_steps_mean'])} [{fmt_steps(rec['env_steps_low'])}, "
-                                       f"{fmt_steps(rec['env_steps_high'])}]")
+            numbers["Steps" + name] = fmt_steps_interval(rec["env_steps_mean"], rec["env_steps_low"],
+                                                         rec["env_steps_high"])
     return numbers
 
 

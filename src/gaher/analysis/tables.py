@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import pandas as pd
 
-from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, tex_escape
+from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, fmt_steps_interval, tex_escape
 from gaher.analysis.logs import with_int_columns
 from gaher.analysis.statistics import threshold_intervals
 from gaher.atomic import write_text_atomic
@@ -167,9 +167,8 @@ def epochs_display(table: pd.DataFrame) -> pd.DataFrame:
             "Task": rec.task, "Parameters": METHOD_LABELS.get(rec.method, rec.method),
             "Reached": f"{rec.reached}/{rec.runs}",
             "Epochs to threshold": fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1),
-            "Env steps to threshold": (NA if pd.isna(rec.env_steps_mean) else
-                                       f"{fmt_steps(rec.env_steps_mean)} [{fmt_steps(rec.env_steps_low)}, "
-                                       f"{fmt_steps(rec.env_steps_high)}]"),
+            "Env steps to threshold": fmt_steps_interval(rec.env_steps_mean, rec.env_steps_low,
+                                                         rec.env_steps_high),
             "Follow-up (epochs)": fmt_number(rec.followup_epochs, 1),
             "baselines (Plappert et al. 2018)": rec.baselines_report if isinstance(rec.baselines_report, str)
             and rec.baselines_report else NA,
@@ -244,19 +243,15 @@ def ga_study_display(table: pd.DataFrame) -> pd.DataFrame:
             "Best fitness: mean [min, max]": fmt_interval(rec.best_fitness_mean, rec.best_fitness_min,
                                                           rec.best_fitness_max, 3),
             "Best reached the threshold (GA runs)": f"{rec.best_learners}/{rec.ga_runs}",
-            "Best: env steps to threshold, training seed": _steps_interval(rec.best_env_steps_mean,
-                                                                          rec.best_env_steps_min,
-                                                                          rec.best_env_steps_max),
+            "Best: env steps to threshold, training seed": fmt_steps_interval(rec.best_env_steps_mean,
+                                                                              rec.best_env_steps_min,
+                                                                              rec.best_env_steps_max),
             "Held-out: reached": f"{rec.reached}/{rec.runs}",
             "Held-out: epochs to threshold": fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1),
-            "Held-out: env steps to threshold": _steps_interval(rec.env_steps_mean, rec.env_steps_low,
-                                                                rec.env_steps_high),
+            "Held-out: env steps to threshold": fmt_steps_interval(rec.env_steps_mean, rec.env_steps_low,
+                                                                   rec.env_steps_high),
         })
     return pd.DataFrame(rows, columns=GA_STUDY_DISPLAY_COLUMNS)
-
-
-def _steps_interval(mean: float, low: float, high: float) -> str:
-    return NA if pd.isna(mean) else f"{fmt_steps(mean)} [{fmt_steps(low)}, {fmt_steps(high)}]"
 
 
 def render_markdown(frame: pd.DataFrame) -> str:
