@@ -1,16 +1,20 @@
-# The hard-task study (docs/hard_tasks.md): does our trainer learn FetchPush, FetchPickAndPlace and
-# FetchSlide the way baselines does, and do the paper's Table 1 parameters beat the original ones?
-# No GA: the two named parameter sets of compare.param_sets, trained at the paper's 4 workers and
-# baselines' 50 cycles per epoch, each run stopping at the first epoch with test success >= 0.85
-# or at the cap. Run with:
+# The five-task comparison (the paper's Figure 4; docs/hard_tasks.md): do the paper's Table 1
+# parameters beat the original ones on FetchReach, FetchPush, FetchPickAndPlace, FetchSlide and
+# DoorOpening? No GA: the two named parameter sets of compare.param_sets, trained at the paper's 4
+# workers and baselines' cycles per epoch (50; FetchReach 10), each run stopping at the first epoch
+# with test success >= 0.85 or at 50 epochs. FetchPush seeds 100-102 and the 15-epoch
+# FetchPickAndPlace / FetchSlide seed-100 runs came first (results/hard/PROVENANCE.md); the latter
+# two are retrained to 50 epochs (no checkpoint of them exists to continue from). Precision fp32 for
+# every task (the study's one precision; PROVENANCE.md gives each machine's CPU flags). Run with:
 #   snakemake --cores 2 --configfile config/hard_tasks.yaml
 # Each key here replaces the one of config/config.yaml (--configfile merges key by key).
 
 results_dir: results/hard
 scale_note: >-
-  hard-task study: 4 workers, 50 cycles per epoch (baselines' epoch x 4 = 20,000 env steps), each
-  run stops at the first epoch with test success >= 0.85 or at its cap; FetchPush up to 50 epochs,
-  FetchPickAndPlace and FetchSlide up to 15; no GA (original vs the paper's Table 1 parameters)
+  five-task comparison: 4 workers, baselines' cycles per epoch (50, FetchReach 10; a 50-cycle
+  epoch is 20,000 env steps), each run stops at the first epoch with test success >= 0.85 or at 50
+  epochs; 10 seeds (100-109) on FetchReach, FetchPush and DoorOpening, 3 (100-102) on
+  FetchPickAndPlace and FetchSlide; no GA (original vs the paper's Table 1 parameters)
 raw_logs_only: false
 
 train:
@@ -52,15 +56,15 @@ random_search:
 
 compare:
   enabled: true
-  tasks: [FetchPush-v4, FetchPickAndPlace-v4, FetchSlide-v4]
-  seeds: [100, 101, 102]
+  tasks: [FetchPush-v4, FetchReach-v4, DoorOpening-v0, FetchPickAndPlace-v4, FetchSlide-v4]
+  seeds: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
   param_sets: [original, paper_table1]
   stop: true
   per_task:
-    FetchPickAndPlace-v4: {seeds: [100], train: {epochs: 15}}
-    FetchSlide-v4: {seeds: [100], train: {epochs: 15}}
+    FetchPickAndPlace-v4: {seeds: [100, 101, 102]}
+    FetchSlide-v4: {seeds: [100, 101, 102]}
   train: {}
 
 resources:
-  train: {runtime: 180, mem_mb: 3000}
+  train: {runtime: 180, mem_mb: 4000}
   ga_step: {runtime: 5, mem_mb: 1000}
