@@ -86,6 +86,9 @@ ga_all:
 # random search, racing and the finer fitness with the paper's GA.
 random_search:
   enabled: false
+  # null: the shared `ga` block's evaluations, from the GA's stream; polyak_gamma or all: the
+  # control of that GA experiment (its trainings, a stream of its own; docs/ga.md).
+  match: null
   runs: []
   ga: {}
 
@@ -102,4 +105,5 @@ compare:
 
 resources:
   train: {runtime: 30, mem_mb: 2000}
+  train_per_task: {}
   ga_step: {runtime: 5, mem_mb: 1000}

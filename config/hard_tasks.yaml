@@ -66,5 +66,9 @@ compare:
   train: {}
 
 resources:
-  train: {runtime: 180, mem_mb: 4000}
+  # Peaks at the start with 4 workers (bench/results/peak_rss.csv): Fetch 564-577 MB, DoorOpening
+  # 2,892 MB; a 50-epoch run's replay buffer adds 134-142 MB; requests are 1.25 x their sum, rounded up.
+  train: {runtime: 180, mem_mb: 1000}
+  train_per_task:
+    DoorOpening-v0: {mem_mb: 4000}
   ga_step: {runtime: 5, mem_mb: 1000}

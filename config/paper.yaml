@@ -73,6 +73,9 @@ ga_all:
 
 random_search:
   enabled: false
+  # null: the shared `ga` block's evaluations, from the GA's stream; polyak_gamma or all: the
+  # control of that GA experiment (its trainings, a stream of its own; docs/ga.md).
+  match: null
   runs: []
   ga: {}
 
@@ -88,4 +91,5 @@ compare:
 
 resources:
   train: {runtime: 720, mem_mb: 6000}
+  train_per_task: {}
   ga_step: {runtime: 10, mem_mb: 1000}

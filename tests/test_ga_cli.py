@@ -36,7 +36,8 @@ def trainer(monkeypatch):
 
     def run(command: list[str], check: bool = False) -> subprocess.CompletedProcess:
         assert command[:4] == [sys.executable, "-m", "gaher", "train"]
-        cfg, out_dir = parse_train_args(command[4:])
+        cfg, args = parse_train_args(command[4:])
+        out_dir = args.out
         calls.append((cfg, out_dir))
         epochs = 1 + round(1000 * (cfg.polyak - 0.3)) * 2 + round(1000 * (cfg.gamma - 0.9))
         record = {"status": "ok", "epochs_to_threshold": epochs if epochs <= cfg.epochs else None,

@@ -5,11 +5,12 @@ from __future__ import annotations
 import copy
 from typing import Any
 
+import numpy as np
 import pytest
 
 from gaher.atomic import dumps_json
 from gaher.config import ORIGINAL_PARAMS
-from gaher.ga import evaluations_in_generation
+from gaher.ga import evaluations_in_generation, planned_trainings
 from gaher.ga.population import (
     GAError,
     assess,
@@ -17,6 +18,7 @@ from gaher.ga.population import (
     breed,
     cache_key,
     check_file,
+    generation_rng,
     initial_population,
 )
 
@@ -176,3 +178,27 @@ def test_a_hand_edited_generation_file_is_refused():
     rekeyed["individuals"][2]["key"] = "polyak=0.500,gamma=0.500|seed=0"
     with pytest.raises(GAError, match="individual g000-i02: cache key"):
         check_file(rekeyed, "population", "gen000.json")
+
+
+def _polyak_gamma(**changes: Any) -> dict[str, Any]:
+    return {"population_size": 6, "searched": ["polyak", "gamma"], "seed": 3, **changes}
+
+
+def test_a_stream_of_its_own_shares_no_draw_with_the_ga_of_the_same_seed():
+    config = _polyak_gamma()
+    own = {**config, "rng_stream": 1}
+    ga_bits = [ind["bits"] for ind in initial_population(config)["individuals"]]
+    own_bits = [ind["bits"] for ind in initial_population(own)["individuals"]]
+    assert not set(ga_bits) & set(own_bits)
+    assert own_bits == [ind["bits"] for ind in initial_population(own)["individuals"]]  # still seeded
+    assert generation_rng(config, 0).integers(2**62) == np.random.default_rng([config["seed"], 0]).integers(2**62)
+
+
+@pytest.mark.parametrize(("changes", "trainings"), [
+    ({"scheme": "generational", "population_size": 6, "generations": 3, "elitism": 1}, 16),
+    ({"scheme": "generational", "population_size": 6, "generations": 4, "elitism": 0}, 24),
+    ({"scheme": "steady_state", "population_size": 6, "generations": 4, "elitism": 0, "pairs": 5}, 36),
+    ({"scheme": "random", "population_size": 16, "generations": 1, "elitism": 0}, 16),
+])
+def test_planned_trainings_leave_out_the_elites_the_cache_serves(changes, trainings):
+    assert planned_trainings(_polyak_gamma(**changes)) == trainings

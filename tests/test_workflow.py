@@ -168,6 +168,7 @@ def test_dry_run_of_the_paper_config(tmp_path):
         ({"train": {"epochs": 2.0}}, "config train.epochs = 2.0 must be an integer (write 2, not 2.0)"),
         ({"train": {"hidden": [32.0, 32]}}, "config train.hidden[0] = 32.0 must be an integer"),
         ({"compre": {"seeds": [1]}}, "config: unknown top-level key 'compre' (did you mean 'compare'?)"),
+        ({"results_dir": "Snakefile"}, "config results_dir = 'Snakefile': exists and is not a directory"),
     ],
 )
 def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, change, named):
@@ -207,7 +208,47 @@ def test_named_parameter_sets_expand_per_task_with_their_own_seeds_and_values(tm
                 assert f"--{param.replace('_', '-')} {value} " in command, (name, param, command)
             assert "--no-stop" not in command  # compare.stop: true
     pick = [c for c in commands if "FetchPickAndPlace-v4" in c]
-    assert pick and all("--epochs 15" in c for c in pick)
+    assert pick and all("--epochs 50" in c for c in pick)
+
+
+def test_the_push_ga_random_search_trains_as_many_as_a_ga_run_from_a_stream_of_its_own(tmp_path):
+    """config/push_ga.yaml: random search matched to the polyak/gamma GA searches polyak and gamma
+    only, plans as many trainings as one GA run (16), and draws none of the GA's genomes."""
+    from gaher.ga import planned_trainings
+
+    wf = copy_workflow(tmp_path)
+    result = _snakemake(wf, "--cores", "1", "--configfile", "config/push_ga.yaml", "--until", "ga_init")
+    assert result.returncode == 0, result.stderr[-3000:]
+    ga_dir = wf / "results/push_ga/ga"
+    ga = json.loads((ga_dir / "polyak_gamma/FetchPush-v4/ga0/gen000.json").read_text())
+    random = json.loads((ga_dir / "random/FetchPush-v4/ga0/gen000.json").read_text())
+    assert random["config"]["searched"] == ga["config"]["searched"] == ["polyak", "gamma"]
+    assert len(random["individuals"]) == planned_trainings(ga["config"]) == 6 + 5 + 5
+    assert random["config"]["generations"] == 1 and random["config"]["rng_stream"] == 1
+    for field in ("bounds", "fixed", "train", "train_seed", "decoding"):
+        assert random["config"][field] == ga["config"][field], field
+    ga_bits = {ind["bits"] for ind in ga["individuals"]}
+    assert not ga_bits & {ind["bits"] for ind in random["individuals"]}
+
+
+def test_a_held_out_seed_that_the_ga_or_random_search_trained_on_is_refused(tmp_path):
+    wf = copy_workflow(tmp_path)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("compare: {seeds: [0, 100, 101]}\n")
+    result = _snakemake(wf, "-n", "--cores", "1", "--configfile", "config/push_ga.yaml", str(bad))
+    assert result.returncode != 0
+    out = result.stdout + result.stderr
+    assert "compare.seeds and ga.train_seed must be disjoint: seed 0" in out, out[-3000:]
+
+
+def test_random_search_matched_to_a_ga_refuses_settings_of_its_own(tmp_path):
+    wf = copy_workflow(tmp_path)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("random_search: {ga: {population_size: 24}}\n")
+    result = _snakemake(wf, "-n", "--cores", "1", "--configfile", "config/push_ga.yaml", str(bad))
+    assert result.returncode != 0
+    out = result.stdout + result.stderr
+    assert "random_search.ga must be {} with random_search.match" in out, out[-3000:]
 
 
 # ---------------------------------------------------------------- end to end (trains, minutes)
@@ -425,3 +466,101 @@ def test_interrupted_run_resumes_without_redoing_finished_jobs(tmp_path):
     assert _snapshot(wf, finished) == before
     assert json.loads((wf / run_dir / "run.json").read_text())["status"] in ("ok", "diverged")
     assert (wf / target).exists()
+
+
+_RESUME_OVERLAY = """\
+results_dir: results/resume
+train: {epochs: 4, n_cycles: 6, n_batches: 20}
+tau_sweep: {enabled: false, tasks: [], polyaks: [0.95], seeds: [100], train: {}}
+ga_polyak_gamma: {enabled: false, runs: [], ga: {}}
+ga_all: {enabled: false, runs: [], ga: {}}
+random_search: {enabled: false, runs: [], ga: {}}
+compare: {enabled: true, tasks: [FetchReach-v4], seeds: [100], param_sets: [original], stop: false,
+          per_task: {}, train: {}}
+"""
+
+
+@pytest.mark.slow
+def test_a_killed_training_resumes_from_its_checkpoint_to_the_uninterrupted_tables(tmp_path):
+    """kill -9 of a training after its checkpoint; the rerun resumes it (its log says so) and the
+    tables equal those of a workflow that was never interrupted."""
+    from gaher.checkpoint import CheckpointError, load
+
+    results: dict[str, Path] = {}
+    for name in ("whole", "killed"):
+        wf = copy_workflow(tmp_path / name)
+        (wf / "resume.yaml").write_text(_RESUME_OVERLAY)
+        args = [SNAKEMAKE, "--cores", "1", "--configfile", "tests/data/tiny_config.yaml", "resume.yaml"]
+        run = "results/resume/runs/compare/FetchReach-v4/original/seed100"
+        checkpoint = wf / "results/resume/checkpoints/runs/compare/FetchReach-v4/original/seed100.npz"
+        if name == "killed":
+            def after_epoch_2(path=checkpoint):
+                try:
+                    return path.exists() and load(path).meta["progress"]["epoch"] >= 2
+                except CheckpointError:
+                    return False
+
+            def kill_the_training(proc: subprocess.Popen, wf=wf) -> None:
+                _wait(after_epoch_2, 300, "the training's checkpoint after epoch 2", proc)
+                for pid in _pids_of(wf, "train"):
+                    os.kill(pid, signal.SIGKILL)
+                proc.wait(timeout=120)
+
+            assert _run_and_disturb(args, wf, tmp_path / "killed.log", kill_the_training) != 0
+            assert not (wf / run / "run.json").exists()
+        result = subprocess.run(args, cwd=wf, env=_env(), capture_output=True, text=True, timeout=900,
+                                stdin=subprocess.DEVNULL)
+        assert result.returncode == 0, (result.stdout + result.stderr)[-5000:]
+        log = (wf / "results/resume/logs/runs/compare/FetchReach-v4/original/seed100.log").read_text()
+        assert ("resumed from" in log) == (name == "killed"), log
+        assert not checkpoint.exists()
+        results[name] = wf / "results/resume/tables"
+    tables = sorted(p.name for p in results["whole"].glob("*.csv"))
+    assert "table_epochs.csv" in tables
+    for table in tables:
+        if "wall" not in table:
+            assert (results["killed"] / table).read_text() == (results["whole"] / table).read_text(), table
+
+
+def _pids_of(wf: Path, command: str) -> list[int]:
+    """PIDs of `gaher <command>` processes whose working directory is wf."""
+    found = []
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit():
+            continue
+        try:
+            args = [a.decode() for a in (proc / "cmdline").read_bytes().split(b"\0") if a]
+            cwd = os.readlink(proc / "cwd")
+        except OSError:
+            continue
+        if cwd == str(wf) and command in args[:3] and any(a.endswith("gaher") for a in args[:2]):
+            found.append(int(proc.name))
+    return found
+
+
+@pytest.mark.slow
+def test_a_finished_run_with_a_truncated_progress_csv_is_named_and_redone(tmp_path):
+    wf = copy_workflow(tmp_path)
+    (wf / "resume.yaml").write_text(_RESUME_OVERLAY.replace("epochs: 4, n_cycles: 6, n_batches: 20",
+                                                            "epochs: 2, n_cycles: 1, n_batches: 2"))
+    args = ("--cores", "1", "--configfile", "tests/data/tiny_config.yaml", "resume.yaml")
+    assert _snakemake(wf, *args).returncode == 0
+    run = wf / "results/resume/runs/compare/FetchReach-v4/original/seed100"
+    whole = (run / "progress.csv").read_text()
+    (run / "progress.csv").write_text(whole.splitlines()[0] + "\n")  # the header alone
+
+    dry = _snakemake(wf, "-n", *args)
+    assert "has 0 epoch row(s), " in dry.stderr and "would be redone" in dry.stderr, (dry.stdout + dry.stderr)[-3000:]
+    assert (run / "run.json").exists()  # a dry run changes nothing
+    again = _snakemake(wf, *args)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "the run is redone" in again.stderr
+    assert _job_stats(again.stdout + again.stderr).get("compare_train_param_set") == 1
+    assert (run / "progress.csv").read_text().splitlines()[1:] != []
+    assert len((run / "progress.csv").read_text().splitlines()) == len(whole.splitlines())
+
+    raw = wf / "raw.yaml"
+    raw.write_text("raw_logs_only: true\n")
+    (run / "progress.csv").write_text(whole.splitlines()[0] + "\n")
+    refused = _snakemake(wf, "-n", *args, str(raw))
+    assert refused.returncode != 0 and "the raw logs are damaged" in refused.stdout + refused.stderr

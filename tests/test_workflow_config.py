@@ -35,7 +35,7 @@ def test_a_bad_value_is_one_line_naming_the_field(tmp_path, text, message):
     assert len(done.stderr.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("name", ["config.yaml", "paper.yaml", "hard_tasks.yaml", "reference.yaml"])
+@pytest.mark.parametrize("name", ["config.yaml", "paper.yaml", "hard_tasks.yaml", "reference.yaml", "push_ga.yaml"])
 def test_the_shipped_configs_are_valid(name):
     done = subprocess.run([sys.executable, "-m", "gaher", "config", f"config/{name}"], cwd=REPO,
                           capture_output=True, text=True, timeout=60)
@@ -74,3 +74,84 @@ def test_the_interruption_docs_say_what_to_do_after_snakemake_died():
         assert "snakemake --unlock" in text and "orphan" in text
     assert "SIGHUP" in workflow and "OOM" in workflow
     assert "one Snakemake command per checkout at a time" in readme.replace("\n", " ")
+
+
+def test_the_docs_stop_only_this_checkouts_orphaned_jobs():
+    # A bare `pkill -f "gaher train"` would stop every checkout's and pipeline's trainings.
+    text = (REPO / "docs" / "workflow.md").read_text().replace("\n", " ")
+    assert 'pkill -f ...' not in text
+    assert "Stop only this checkout's jobs" in text and "/proc/PID/cwd" in text
+
+
+def test_results_dir_naming_a_file_is_one_line_from_gaher_config(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("")
+    config = tmp_path / "c.yaml"
+    config.write_text("results_dir: afile\n")
+    done = subprocess.run([sys.executable, "-m", "gaher", "config", str(config),
+                           "--base", str(REPO / "config" / "config.yaml"),
+                           "--schema", str(REPO / "workflow" / "schemas" / "config.schema.yaml")],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [
+        "gaher config: error: config results_dir = 'afile': exists and is not a directory; "
+        "name a directory (it is created if missing)"]
+
+
+STUDY_CONFIGS = ["config.yaml", "paper.yaml", "hard_tasks.yaml", "push_ga.yaml",
+                 "ga_study/plain.yaml", "ga_study/race.yaml", "ga_study/fine.yaml"]
+"""Every shipped config that trains (overlays only regenerate from raw logs or narrow these)."""
+
+
+def _trained(config: dict) -> set[tuple[str, int, int]]:
+    """(task, workers, epochs) of every kind of training the merged config plans."""
+    from gaher.config import TrainConfig
+
+    def settings(*blocks: dict) -> tuple[int, int, int]:
+        merged = dict(config["train"])
+        for block in blocks:
+            merged.update(block)
+        cycles = merged.get("n_cycles")
+        return merged["workers"], merged["epochs"], cycles
+
+    planned = set()
+    ga_tasks = set()
+    for block in ("ga_polyak_gamma", "ga_all", "random_search"):
+        if config[block]["enabled"]:
+            for run in config[block]["runs"]:
+                ga_tasks.add(run["task"])
+                planned.add((run["task"], *settings(config["ga"].get("train", {}),
+                                                    config[block]["ga"].get("train", {}))))
+    if config["tau_sweep"]["enabled"]:
+        planned |= {(t, *settings(config["tau_sweep"]["train"])) for t in config["tau_sweep"]["tasks"]}
+    if config["compare"]["enabled"]:
+        for task in config["compare"]["tasks"] or sorted(ga_tasks):
+            own = config["compare"]["per_task"].get(task, {}).get("train", {})
+            planned.add((task, *settings(config["compare"]["train"], own)))
+    out = set()
+    for task, workers, epochs, cycles in planned:
+        cycles = TrainConfig(task=task, n_cycles=cycles).cycles_per_epoch
+        out.add((task, workers, epochs * cycles * workers))  # rollouts per worker: x rollout_batch_size below
+    return out
+
+
+@pytest.mark.parametrize("name", STUDY_CONFIGS)
+def test_each_shipped_memory_request_lies_above_the_measured_peak_of_what_it_trains(name):
+    """resources.train(.per_task) mem_mb >= 1.25 x (peak RSS at the start, bench/results/peak_rss.csv,
+    + the replay buffer of the longest run), for every task and worker count the config trains."""
+    import csv
+
+    from gaher.workflow_config import merged
+
+    with open(REPO / "bench" / "results" / "peak_rss.csv", newline="") as handle:
+        peaks = {(r["task"], int(r["workers"])): r for r in csv.DictReader(handle)}
+    config = merged([REPO / "config" / "config.yaml", REPO / "config" / name])
+    resources = config["resources"]
+    for task, workers, worker_cycles in sorted(_trained(config)):
+        assert (task, workers) in peaks, f"{name}: no measured peak for {task} with {workers} workers " \
+            f"(python bench/peak_rss.py --tasks {task} --workers {workers})"
+        peak = peaks[(task, workers)]
+        episodes = worker_cycles * config["train"]["rollout_batch_size"]
+        need = 1.25 * (float(peak["peak_mb"]) + episodes * float(peak["buffer_kb_per_episode"]) / 1000)
+        request = resources.get("train_per_task", {}).get(task, {}).get("mem_mb", resources["train"]["mem_mb"])
+        assert request >= need, f"{name}: {task} x {workers} workers asks {request} MB, needs {need:.0f}"

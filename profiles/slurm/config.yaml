@@ -16,8 +16,13 @@ keep-going: true
 # Outputs written on a compute node take a while to show on the submit host.
 latency-wait: 120
 show-failed-logs: true
-# Retry a training killed by a node failure or preemption once.
-retries: 1
+# A training killed by its time limit, a node failure or a preemption is submitted again, up to 3
+# times; each attempt resumes from the training's checkpoint (results/<...>/checkpoints/), so it
+# loses at most one epoch. docs/workflow.md, "Checkpoints and resume".
+retries: 3
+# sbatch --requeue: SLURM itself requeues a preempted or node-failed job (the same command, which
+# resumes from the checkpoint too).
+slurm-requeue: true
 default-resources:
   slurm_partition: "CHANGE-ME"
   # slurm_account: "CHANGE-ME"

@@ -9,7 +9,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from gaher.checkpoint import CHECKPOINT_NAME
 from gaher.config import SEARCHED_PARAMS, ConfigError, TrainConfig
+from gaher.records import WEIGHTS_NPZ
 
 
 def _train_parser() -> argparse.ArgumentParser:
@@ -17,7 +19,18 @@ def _train_parser() -> argparse.ArgumentParser:
         prog="gaher train", description="One DDPG+HER training run (baselines HER defaults).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    parser.add_argument("--out", type=Path, required=True, help="run directory (progress.csv, run.json)")
+    parser.add_argument("--out", type=Path, required=True, help="run directory (progress.csv, run.json); the "
+                        "files of an earlier run there are removed first, and a second run into it is refused")
+    parser.add_argument(
+        "--checkpoint", type=Path, default=None,
+        help=f"checkpoint file (default: OUT/{CHECKPOINT_NAME}), written atomically after every "
+        "--checkpoint-every epochs and removed when the run ends; when it exists, the run resumes from it, "
+        "or is refused if it was written under other options or library versions (docs/workflow.md)",
+    )
+    parser.add_argument("--checkpoint-every", type=int, default=1,
+                        help="epochs between checkpoints; 0: write none (and resume from none)")
+    parser.add_argument("--save-weights", action="store_true",
+                        help=f"also write the final networks and normaliser statistics to OUT/{WEIGHTS_NPZ}")
     parser.add_argument("--no-stop", action="store_true", help="train all epochs even after the threshold")
     parser.add_argument(
         "--params-from", type=Path, default=None,
@@ -51,19 +64,37 @@ def _params_from(path: Path) -> dict[str, float]:
     return params
 
 
-def parse_train_args(argv: list[str]) -> tuple[TrainConfig, Path]:
-    """The training config and run directory of a `gaher train` command line; ConfigError names a bad option."""
+_RUN_OPTIONS = ("out", "no_stop", "params_from", "checkpoint", "checkpoint_every", "save_weights")
+"""`gaher train` options that are not TrainConfig fields: where and how the run is written."""
+
+
+def parse_train_args(argv: list[str]) -> tuple[TrainConfig, argparse.Namespace]:
+    """The training config and the run options (out, checkpoint, ...) of a `gaher train` command line;
+    ConfigError names a bad option (and the --params-from file where the value came from it)."""
     parser = _train_parser()
     args = parser.parse_args(argv)
-    values = {k: v for k, v in vars(args).items() if k not in ("out", "no_stop", "params_from")}
+    values = {k: v for k, v in vars(args).items() if k not in _RUN_OPTIONS}
     values["stop"] = not args.no_stop
+    from_file: set[str] = set()
     if args.params_from is not None:
         given = {arg.split("=", 1)[0] for arg in argv if arg.startswith("--")}
         explicit = {a.dest for a in parser._actions if given.intersection(a.option_strings)}
         for name, value in _params_from(args.params_from).items():
             if name not in explicit:
                 values[name] = value
-    return TrainConfig.from_dict(values), args.out
+                from_file.add(name)
+    if args.checkpoint_every < 0:
+        raise ConfigError(f"--checkpoint-every = {args.checkpoint_every} must be >= 0 (0: no checkpoint)")
+    try:
+        cfg = TrainConfig.from_dict(values)
+    except ConfigError as err:
+        field = str(err).split(" ", 1)[0]
+        if field in from_file:
+            raise ConfigError(f"--params-from {args.params_from}: {err}") from None
+        raise
+    if args.checkpoint_every and args.checkpoint is None:
+        args.checkpoint = args.out / CHECKPOINT_NAME
+    return cfg, args
 
 
 def train_argv(settings: dict[str, Any]) -> list[str]:
@@ -80,19 +111,25 @@ def train_argv(settings: dict[str, Any]) -> list[str]:
 
 def train_main(argv: list[str]) -> int:
     try:
-        cfg, out = parse_train_args(argv)
+        cfg, args = parse_train_args(argv)
     except ConfigError as err:
         print(f"gaher train: error: {err}", file=sys.stderr)
         return 2
+    from gaher.checkpoint import CheckpointError
     from gaher.trainer import OutputError, train
 
     def log(message: str) -> None:
         print(message, file=sys.stderr, flush=True)
 
+    out = args.out
     try:
-        record = train(cfg, out, log=log)
+        record = train(cfg, out, log=log, checkpoint=args.checkpoint if args.checkpoint_every else None,
+                       checkpoint_every=max(args.checkpoint_every, 1), save_weights=args.save_weights)
     except OutputError as err:
         print(f"gaher train: error: --out: {err}", file=sys.stderr)
+        return 2
+    except CheckpointError as err:
+        print(f"gaher train: error: --checkpoint: {err}", file=sys.stderr)
         return 2
     except Exception as err:
         details = f" (details in {out / 'run.json'})" if (out / "run.json").exists() else ""
@@ -131,6 +168,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"usage: gaher COMMAND ...\n{usage}", file=sys.stderr)
         return 0 if argv[:1] in (["-h"], ["--help"]) else 2
     command, rest = argv[0], argv[1:]
+    try:
+        return _dispatch(command, rest)
+    except KeyboardInterrupt:
+        # Ctrl-C: one line, not a traceback per process (a training keeps its checkpoint).
+        print(f"gaher {command}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _dispatch(command: str, rest: list[str]) -> int:
     if command == "train":
         return train_main(rest)
     if command == "config":

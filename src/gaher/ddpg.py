@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 PRECISIONS = ("fp32", "bf16")
@@ -221,6 +222,27 @@ class DDPG:
         self.critic_opt.step()
         self.actor_opt.step()
         return UpdateStats(critic_loss=critic_loss, actor_loss=actor_loss)
+
+    _NETS = ("actor", "critic", "actor_target", "critic_target")
+
+    def state(self) -> tuple[dict[str, int], dict[str, np.ndarray]]:
+        """(Adam step counts, arrays: the four networks' flat parameters and both Adams' moments)."""
+        arrays = {f"{name}.flat": getattr(self, name).flat.numpy().copy() for name in self._NETS}
+        for name in ("actor", "critic"):
+            opt = getattr(self, f"{name}_opt")
+            arrays[f"{name}_opt.m"], arrays[f"{name}_opt.v"] = opt.m.numpy().copy(), opt.v.numpy().copy()
+        return {"actor_opt.t": self.actor_opt.t, "critic_opt.t": self.critic_opt.t}, arrays
+
+    def load_state(self, counts: dict[str, int], arrays: dict[str, np.ndarray]) -> None:
+        """Restore what :meth:`state` returned, in place (the layer views stay valid)."""
+        for name in self._NETS:
+            getattr(self, name).flat.copy_(torch.from_numpy(arrays[f"{name}.flat"]))
+        for name in ("actor", "critic"):
+            opt = getattr(self, f"{name}_opt")
+            opt.m.copy_(torch.from_numpy(arrays[f"{name}_opt.m"]))
+            opt.v.copy_(torch.from_numpy(arrays[f"{name}_opt.v"]))
+            opt.t = int(counts[f"{name}_opt.t"])
+        self._prepare(self.actor_target, self.critic_target)
 
     def update_targets(self) -> None:
         """target <- polyak * target + (1 - polyak) * main (baselines' semantics, once per cycle)."""

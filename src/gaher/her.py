@@ -116,6 +116,17 @@ class ReplayBuffer:
         for name in ("o", "ag", "g", "u"):
             getattr(self.data, name)[idx] = getattr(episodes, name)
 
+    def state(self) -> tuple[int, dict[str, np.ndarray]]:
+        """(episodes stored, arrays: the filled part of the buffer only)."""
+        return self.size, {name: getattr(self.data, name)[: self.size].copy() for name in ("o", "ag", "g", "u")}
+
+    def load_state(self, size: int, arrays: dict[str, np.ndarray]) -> None:
+        if size > self.capacity:
+            raise ValueError(f"{size} stored episodes do not fit a buffer of {self.capacity}")
+        for name in ("o", "ag", "g", "u"):
+            getattr(self.data, name)[:size] = arrays[name]
+        self.size = int(size)
+
     def sample(
         self,
         size: int,

@@ -38,5 +38,15 @@ class Normalizer:
         self.mean = torch.from_numpy(mean.astype(np.float32))
         self.std = torch.from_numpy(std.astype(np.float32))
 
+    def state(self) -> tuple[int, dict[str, np.ndarray]]:
+        """(count, arrays: the running sums and the statistics computed from them)."""
+        return self.count, {"sum": self.sum.copy(), "sumsq": self.sumsq.copy(),
+                            "mean": self.mean.numpy().copy(), "std": self.std.numpy().copy()}
+
+    def load_state(self, count: int, arrays: dict[str, np.ndarray]) -> None:
+        self.count = int(count)
+        self.sum, self.sumsq = arrays["sum"].copy(), arrays["sumsq"].copy()
+        self.mean, self.std = torch.from_numpy(arrays["mean"].copy()), torch.from_numpy(arrays["std"].copy())
+
     def normalize(self, values: torch.Tensor) -> torch.Tensor:
         return torch.clamp((values - self.mean) / self.std, -self.clip, self.clip)

@@ -17,6 +17,8 @@ from typing import Any
 from gaher.atomic import write_json_atomic
 
 RUN_JSON = "run.json"
+WEIGHTS_NPZ = "weights.npz"
+"""The final networks and normaliser statistics, written by `gaher train --save-weights`."""
 TRAINED_STATUSES = ("ok", "diverged")
 """Statuses of a training that finished: 'ok' (reached the cap or the threshold) or 'diverged'."""
 GA_FORMAT = "gaher.ga/1"
@@ -83,6 +85,32 @@ class RunRecord:
         if not isinstance(data["config"], dict):
             raise RecordError(f"{path}: config is not a mapping")
         return cls(**{k: v for k, v in data.items() if k in known})
+
+
+def check_run_files(run_dir: str | os.PathLike[str]) -> None:
+    """Refuse a finished training whose files disagree: a damaged run.json, or a progress.csv
+    without one row per epoch that run.json says it ran (a truncated or replaced file).
+
+    A directory with no run.json (a training not run yet) and a GA cache stub pass: there is
+    nothing to compare. RecordError names the file.
+    """
+    path = Path(run_dir) / RUN_JSON
+    if not path.exists():
+        return
+    data = read_json_object(path)
+    if data.get("status") not in TRAINED_STATUSES:
+        return
+    epochs_run = data.get("epochs_run")
+    progress = Path(run_dir) / "progress.csv"
+    if epochs_run == 0 and not progress.exists():
+        return  # diverged in its first epoch: nothing was logged
+    try:
+        lines = progress.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as err:
+        raise RecordError(f"cannot read {progress}: {err}") from None
+    rows = len(lines) - 1 if lines else 0
+    if rows != epochs_run:
+        raise RecordError(f"{progress} has {rows} epoch row(s), {path} says the run ran {epochs_run}")
 
 
 def check_ga_file(data: Any, kind: str, what: str) -> dict[str, Any]:

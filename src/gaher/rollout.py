@@ -9,10 +9,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import torch
 
+from gaher.checkpoint import generator_state, set_generator_state
 from gaher.her import EpisodeBatch
 
 Policy = Callable[[np.ndarray, np.ndarray], torch.Tensor]
@@ -37,6 +39,15 @@ def explore(
     return noisy + take_random * (random_actions - noisy)
 
 
+def env_streams(env: Any) -> dict[str, np.random.Generator]:
+    """The generators an env's next episode depends on: its ``np_random``, or what its
+    ``rng_streams()`` names where it has more (DoorOpening also has robosuite's). Every other part of
+    a Fetch or Door env's state is rebuilt by its reset (MuJoCo's mj_resetData), so these streams
+    are all that carries over from one episode to the next."""
+    streams = getattr(env, "rng_streams", None)
+    return streams() if streams is not None else {"np_random": env.np_random}
+
+
 class RolloutWorker:
     def __init__(self, envs: list, horizon: int, max_u: float) -> None:
         self.envs = envs
@@ -47,6 +58,23 @@ class RolloutWorker:
     def seed(self, seeds: list[int]) -> None:
         """Seeds for the first reset of each env; later resets continue each env's own RNG."""
         self._seeds = list(seeds)
+
+    def state(self) -> dict[str, Any]:
+        """The seeds still to be used, or (after the first episode) each env's random streams."""
+        if self._seeds is not None:
+            return {"seeds": list(self._seeds), "envs": None}
+        return {"seeds": None, "envs": [{name: generator_state(rng) for name, rng in env_streams(env).items()}
+                                        for env in self.envs]}
+
+    def load_state(self, state: dict[str, Any]) -> None:
+        self._seeds = None if state["seeds"] is None else list(state["seeds"])
+        if state["envs"] is not None:
+            for env, saved in zip(self.envs, state["envs"], strict=True):
+                streams = env_streams(env)
+                if set(streams) != set(saved):
+                    raise ValueError(f"the checkpoint has env streams {sorted(saved)}, the env {sorted(streams)}")
+                for name, rng in streams.items():
+                    set_generator_state(rng, saved[name])
 
     def _reset(self) -> list[dict]:
         seeds = self._seeds or [None] * len(self.envs)

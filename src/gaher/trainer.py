@@ -10,7 +10,10 @@ until it first reaches the threshold).
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import dataclasses
+import fcntl
 import io
 import math
 import subprocess
@@ -18,7 +21,8 @@ import sys
 import tempfile
 import time
 import traceback
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -26,12 +30,14 @@ import numpy as np
 import torch
 
 import gaher
-from gaher.atomic import write_text_atomic
+from gaher import checkpoint as ckpt
+from gaher.atomic import write_bytes_atomic, write_text_atomic
+from gaher.checkpoint import generator_state, set_generator_state
 from gaher.config import TrainConfig
 from gaher.ddpg import DDPG
 from gaher.her import ReplayBuffer, sample_her_transitions
 from gaher.normalizer import Normalizer
-from gaher.records import RunRecord
+from gaher.records import RUN_JSON, WEIGHTS_NPZ, RunRecord
 from gaher.rollout import RolloutWorker
 from gaher.tasks import get_task
 
@@ -214,14 +220,52 @@ class Trainer:
             raise Diverged(f"test Q became non-finite ({mean_q})")
         return success_rate(np.concatenate(successes)), mean_q
 
+    def _workers(self) -> dict[str, RolloutWorker]:
+        workers = {"train": self.train_worker, "test": self.test_worker}
+        if self.fine_test_worker is not None:
+            workers["fine_test"] = self.fine_test_worker
+        return workers
+
+    def state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+        """Everything later epochs depend on, as (JSON-able meta, arrays) for gaher.checkpoint.
+
+        The torch generator is left out: it only draws the initial weights, which are in the arrays.
+        """
+        adam_steps, arrays = self.agent.state()
+        meta: dict[str, Any] = {"adam_steps": adam_steps, "rng": {
+            "explore": generator_state(self.explore_rng), "replay": generator_state(self.replay_rng)}}
+        meta["workers"] = {name: worker.state() for name, worker in self._workers().items()}
+        for name, part in (("o_norm", self.o_norm), ("g_norm", self.g_norm), ("buffer", self.buffer)):
+            meta[f"{name}.count"], part_arrays = part.state()
+            arrays.update({f"{name}.{key}": value for key, value in part_arrays.items()})
+        return meta, arrays
+
+    def load_state(self, meta: dict[str, Any], arrays: dict[str, np.ndarray]) -> None:
+        """Restore what :meth:`state` returned into a Trainer freshly built from the same config."""
+        self.agent.load_state(meta["adam_steps"], arrays)
+        set_generator_state(self.explore_rng, meta["rng"]["explore"])
+        set_generator_state(self.replay_rng, meta["rng"]["replay"])
+        for name, worker in self._workers().items():
+            worker.load_state(meta["workers"][name])
+        for name, part in (("o_norm", self.o_norm), ("g_norm", self.g_norm), ("buffer", self.buffer)):
+            prefix = f"{name}."
+            part.load_state(meta[f"{name}.count"],
+                            {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)})
+
+    def weights(self) -> dict[str, np.ndarray]:
+        """The trained networks and the normalisers' statistics (weights.npz, `gaher train --save-weights`)."""
+        _, arrays = self.agent.state()
+        arrays = {k: v for k, v in arrays.items() if k.endswith(".flat")}
+        for name, norm in (("o_norm", self.o_norm), ("g_norm", self.g_norm)):
+            arrays[f"{name}.mean"], arrays[f"{name}.std"] = norm.mean.numpy(), norm.std.numpy()
+        return arrays
+
     def pop_episode_stats(self) -> dict[str, list[dict[str, Any]]]:
         """Per-episode diagnostics of envs that keep them (DoorOpening), by split; empty otherwise."""
-        workers = {"train": self.train_worker, "test": self.test_worker}
-        if self.fine_test_worker is not None:  # popped too, so that its episodes do not pile up
-            workers["fine_test"] = self.fine_test_worker
+        # The finer tests' episodes are popped too, so that they do not pile up.
         return {
             split: [s for env in worker.envs for s in env.pop_episode_stats()]
-            for split, worker in workers.items()
+            for split, worker in self._workers().items()
             if hasattr(worker.envs[0], "pop_episode_stats")
         }
 
@@ -258,66 +302,188 @@ def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
-    """Run training, writing progress.csv each epoch and run.json at the end; returns run.json's record."""
+RUN_FILES = (RUN_JSON, "progress.csv", "fine_tests.csv", "episode_stats.csv", WEIGHTS_NPZ)
+"""Every file a training writes in its run directory; a new run removes them all before it writes."""
+_LOCK_NAME = ".gaher-train.lock"
+
+
+@contextlib.contextmanager
+def _exclusive(out_dir: Path) -> Iterator[None]:
+    """Hold a lock on the run directory for the whole run: a second `gaher train --out DIR` is refused.
+
+    flock is released by the kernel when the process dies, SIGKILL included, so no stale lock is left.
+    """
+    path = out_dir / _LOCK_NAME
+    handle = path.open("a")
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.close()
+        raise OutputError(f"{out_dir} is being written by another gaher train (it holds {path})") from None
+    try:
+        yield
+    finally:
+        path.unlink(missing_ok=True)
+        handle.close()
+
+
+@dataclass
+class _Progress:
+    """The run's counters and the rows written so far: with the Trainer's state, a checkpoint."""
+
+    epoch: int = 0
+    env_steps: int = 0
+    episodes: int = 0
+    updates: int = 0
+    cycles: int = 0
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    fine_rows: list[tuple[int, int, float]] = field(default_factory=list)
+    stats_rows: list[dict[str, Any]] = field(default_factory=list)
+
+    def write(self, out_dir: Path) -> None:
+        write_text_atomic(out_dir / "progress.csv", progress_csv(self.rows))
+        if self.fine_rows:
+            write_text_atomic(out_dir / "fine_tests.csv", fine_tests_csv(self.fine_rows))
+        if self.stats_rows:
+            write_text_atomic(out_dir / "episode_stats.csv", episode_stats_csv(self.stats_rows))
+
+
+_RECORD_PROGRESS = ("epochs_to_threshold", "env_steps_to_threshold", "epochs_run", "final_test_success",
+                    "best_test_success", "fine_env_steps_to_threshold")
+"""The run.json fields that change while a run trains, saved in its checkpoint."""
+
+
+def _save_checkpoint(path: Path, trainer: Trainer, progress: _Progress, record: RunRecord, elapsed: float) -> int:
+    meta, arrays = trainer.state()
+    return ckpt.save(path, {
+        "config": record.config, "versions": record.versions, "git_commit": record.git_commit,
+        "progress": dataclasses.asdict(progress), "record": {k: getattr(record, k) for k in _RECORD_PROGRESS},
+        "elapsed_s": elapsed, "trainer": meta,
+    }, arrays)
+
+
+def _resume(path: Path, trainer: Trainer, record: RunRecord, saved: ckpt.Checkpoint) -> tuple[_Progress, float]:
+    """Load a matching checkpoint into a fresh trainer and record; returns the progress and elapsed seconds."""
+    trainer.load_state(saved.meta["trainer"], saved.arrays)
+    progress = _Progress(**saved.meta["progress"])
+    progress.fine_rows = [tuple(row) for row in progress.fine_rows]  # type: ignore[misc]
+    for key, value in saved.meta["record"].items():
+        setattr(record, key, value)
+    record.git_commit = saved.meta["git_commit"]  # the commit the run started under
+    return progress, float(saved.meta["elapsed_s"])
+
+
+def _existing_checkpoint(path: Path | None, expected: dict[str, Any], log) -> ckpt.Checkpoint | None:
+    """The checkpoint to resume from, None to start at epoch 0; CheckpointError if it does not match.
+
+    An unreadable file (truncated, damaged) is never taken: it is logged and replaced by the new run's.
+    """
+    if path is None or not path.exists():
+        return None
+    try:
+        saved = ckpt.load(path)
+    except ckpt.CheckpointError as err:
+        log(f"ignoring the checkpoint: {err}; starting from epoch 0")
+        return None
+    ckpt.check_matches(path, saved, expected)
+    return saved
+
+
+def train(cfg: TrainConfig, out_dir: Path, log=print, checkpoint: Path | None = None, checkpoint_every: int = 1,
+          save_weights: bool = False) -> RunRecord:
+    """Run training, writing progress.csv each epoch and run.json at the end; returns run.json's record.
+
+    With ``checkpoint`` a path, the run saves its state there every ``checkpoint_every`` epochs and
+    resumes from it when it exists (gaher.checkpoint); the file is removed once the run has ended
+    (status ok or diverged). A checkpoint written under other options raises CheckpointError
+    before anything in ``out_dir`` is touched.
+    """
     out_dir = Path(out_dir)
     check_writable(out_dir)
+    if checkpoint_every < 1:
+        raise ValueError(f"checkpoint_every = {checkpoint_every!r} must be >= 1")
+    with _exclusive(out_dir):
+        return _train(cfg, out_dir, log, checkpoint, checkpoint_every, save_weights)
+
+
+def _train(cfg: TrainConfig, out_dir: Path, log, checkpoint: Path | None, checkpoint_every: int,
+           save_weights: bool) -> RunRecord:
     record = RunRecord(config=cfg.to_dict(), stop_at=cfg.stop_at)
-    rows: list[dict[str, Any]] = []
+    record.versions, record.git_commit = versions(), git_commit()
+    env_version = get_task(cfg.task).env_version
+    if env_version:
+        record.versions["env"] = env_version
+    saved = _existing_checkpoint(checkpoint, {"config": record.config, "versions": record.versions}, log)
+    name = f"[{cfg.task} seed {cfg.seed}]"
+    if (out_dir / RUN_JSON).exists():
+        log(f"{name} {out_dir} holds an earlier run: its files are removed before this one writes")
+    for file_name in RUN_FILES:  # a run directory never mixes two runs
+        (out_dir / file_name).unlink(missing_ok=True)
+    progress, elapsed = _Progress(), 0.0
     start = time.perf_counter()
     try:
         # Inside the try: a failure here too leaves a run.json with status 'error'.
         torch.set_num_threads(cfg.threads)
-        record.versions, record.git_commit = versions(), git_commit()
-        env_version = get_task(cfg.task).env_version
-        if env_version:
-            record.versions["env"] = env_version
         trainer = Trainer(cfg)
-        env_steps = episodes = updates = cycles = 0
-        fine_rows: list[tuple[int, int, float]] = []
-        stats_rows: list[dict[str, Any]] = []
-        for epoch in range(1, cfg.epochs + 1):
+        if saved is not None:
+            progress, elapsed = _resume(checkpoint, trainer, record, saved)
+            progress.write(out_dir)
+            commit_note = "" if saved.meta["git_commit"] == git_commit() else (
+                f"; it was written at commit {saved.meta['git_commit']}, this is {git_commit()}")
+            log(f"{name} resumed from {checkpoint} after epoch {progress.epoch} of {cfg.epochs}{commit_note}")
+        start -= elapsed
+        announced = False
+        for epoch in range(progress.epoch + 1, cfg.epochs + 1):
             train_success, critic_loss, actor_loss = [], math.nan, math.nan
             for _ in range(cfg.cycles_per_epoch):
                 success, critic_loss, actor_loss = trainer.cycle()
                 train_success.append(success)
-                env_steps += success.size * trainer.horizon
-                episodes += success.size
-                updates += cfg.n_batches
-                cycles += 1
-                if cfg.test_every_cycles is not None and cycles % cfg.test_every_cycles == 0:
-                    fine_rows.append((cycles, env_steps, trainer.fine_test()))
-                    write_text_atomic(out_dir / "fine_tests.csv", fine_tests_csv(fine_rows))
-                    if record.fine_env_steps_to_threshold is None and fine_rows[-1][2] >= cfg.stop_at:
-                        record.fine_env_steps_to_threshold = env_steps
+                progress.env_steps += success.size * trainer.horizon
+                progress.episodes += success.size
+                progress.updates += cfg.n_batches
+                progress.cycles += 1
+                if cfg.test_every_cycles is not None and progress.cycles % cfg.test_every_cycles == 0:
+                    progress.fine_rows.append((progress.cycles, progress.env_steps, trainer.fine_test()))
+                    write_text_atomic(out_dir / "fine_tests.csv", fine_tests_csv(progress.fine_rows))
+                    if record.fine_env_steps_to_threshold is None and progress.fine_rows[-1][2] >= cfg.stop_at:
+                        record.fine_env_steps_to_threshold = progress.env_steps
             test_success, mean_q = trainer.test()
-            rows.append({
-                "epoch": epoch, "env_steps": env_steps, "episodes": episodes, "updates": updates,
-                "wall_s": round(time.perf_counter() - start, 3), "test/success_rate": test_success,
+            progress.epoch = epoch
+            progress.rows.append({
+                "epoch": epoch, "env_steps": progress.env_steps, "episodes": progress.episodes,
+                "updates": progress.updates, "wall_s": round(time.perf_counter() - start, 3),
+                "test/success_rate": test_success,
                 "train/success_rate": success_rate(np.concatenate(train_success)), "test/mean_Q": mean_q,
                 "train/critic_loss": critic_loss, "train/actor_loss": actor_loss,
             })
-            write_text_atomic(out_dir / "progress.csv", progress_csv(rows))
             episode_stats = trainer.pop_episode_stats()
             for split in ("train", "test"):
                 if episode_stats.get(split):
-                    stats_rows.extend(summarise_episode_stats(epoch, split, episode_stats[split]))
-            if stats_rows:
-                write_text_atomic(out_dir / "episode_stats.csv", episode_stats_csv(stats_rows))
+                    progress.stats_rows.extend(summarise_episode_stats(epoch, split, episode_stats[split]))
+            progress.write(out_dir)
             record.epochs_run = epoch
             record.final_test_success = test_success
             record.best_test_success = max(record.best_test_success or 0.0, test_success)
-            log(f"[{cfg.task} seed {cfg.seed}] epoch {epoch}/{cfg.epochs}  test success {test_success:.3f}  "
-                f"env steps {env_steps}  {rows[-1]['wall_s']:.1f} s")
+            log(f"{name} epoch {epoch}/{cfg.epochs}  test success {test_success:.3f}  "
+                f"env steps {progress.env_steps}  {progress.rows[-1]['wall_s']:.1f} s")
             if record.epochs_to_threshold is None and test_success >= cfg.stop_at:
                 record.epochs_to_threshold = epoch
-                record.env_steps_to_threshold = env_steps
+                record.env_steps_to_threshold = progress.env_steps
                 if cfg.stop:
                     break
+            if checkpoint is not None and epoch % checkpoint_every == 0 and epoch < cfg.epochs:
+                size = _save_checkpoint(checkpoint, trainer, progress, record, time.perf_counter() - start)
+                if not announced:
+                    log(f"{name} checkpoint {checkpoint}: {size / 1e6:.1f} MB after epoch {epoch}, "
+                        f"every {checkpoint_every} epoch(s)")
+                    announced = True
+        if save_weights:
+            write_bytes_atomic(out_dir / WEIGHTS_NPZ, _npz_bytes(trainer.weights()))
     except Diverged as err:
         record.status, record.message = "diverged", str(err)
-        log(f"[{cfg.task} seed {cfg.seed}] diverged: {err}")
+        log(f"{name} diverged: {err}")
     except Exception as err:
+        # The checkpoint stays: a rerun after the cause is fixed continues from it.
         record.status = "error"
         record.message = "".join(traceback.format_exception_only(type(err), err)).strip()
         record.wall_s = round(time.perf_counter() - start, 3)
@@ -325,4 +491,12 @@ def train(cfg: TrainConfig, out_dir: Path, log=print) -> RunRecord:
         raise
     record.wall_s = round(time.perf_counter() - start, 3)
     record.write(out_dir)
+    if checkpoint is not None:
+        checkpoint.unlink(missing_ok=True)
     return record
+
+
+def _npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()

@@ -78,6 +78,10 @@ def check_config(config: dict[str, Any], schema_path: str | os.PathLike[str]) ->
     if errors:
         message = _message(errors[0])
         raise ConfigFileError(f"config{'' if message.startswith(':') else ' '}{message}")
+    results_dir = config.get("results_dir")
+    if isinstance(results_dir, str) and os.path.exists(results_dir) and not os.path.isdir(results_dir):
+        raise ConfigFileError(f"config results_dir = {results_dir!r}: exists and is not a directory; "
+                              "name a directory (it is created if missing)")
 
 
 def merged(paths: list[str | os.PathLike[str]]) -> dict[str, Any]:

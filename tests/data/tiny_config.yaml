@@ -56,6 +56,9 @@ ga_all:
 
 random_search:
   enabled: false
+  # null: the shared `ga` block's evaluations, from the GA's stream; polyak_gamma or all: the
+  # control of that GA experiment (its trainings, a stream of its own; docs/ga.md).
+  match: null
   runs: []
   ga: {}
 
@@ -69,4 +72,5 @@ compare:
   train: {}
 resources:
   train: {runtime: 10, mem_mb: 2000}
+  train_per_task: {}
   ga_step: {runtime: 5, mem_mb: 1000}

@@ -19,15 +19,17 @@
 import os
 import re
 import shutil
+import sys
 from pathlib import Path
 
 from gaher.cli import train_argv
 from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig
-from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config
+from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config, planned_trainings
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_TRAINING
 from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS
 from gaher.layout import RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN, ga_training_dir, ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
+from gaher.records import RecordError, check_run_files
 from gaher.tasks import TASKS
 
 
@@ -95,6 +97,8 @@ def _ga_block(experiment):
 
 def _ga_run_config(experiment, task, ga_seed):
     """The GA config that `gaher ga init` reads for one GA run: shared `ga`, then the experiment's `ga`."""
+    if experiment == RANDOM_SEARCH and config["random_search"]["match"] is not None:
+        return _matched_random_search(task, ga_seed)
     shared, override = config["ga"], _ga_block(experiment)["ga"]
     cfg = {k: v for k, v in shared.items() if k != "train"}
     cfg.update({k: v for k, v in override.items() if k != "train"})
@@ -103,6 +107,23 @@ def _ga_run_config(experiment, task, ga_seed):
         cfg["scheme"], cfg["elitism"] = "random", 0
     cfg["seed"] = int(ga_seed)
     cfg["train"] = {**_train_settings(shared["train"], override.get("train", {})), "task": task}
+    return cfg
+
+
+def _matched_random_search(task, ga_seed):
+    """Random search as the control of the GA experiment random_search.match: that GA's parameters,
+    bounds, cap and training seed, as many trainings as one of its runs plans (gaher.ga.planned_trainings),
+    all in one generation (nothing to race against) and from a stream of its own (rng_stream 1)."""
+    if config["random_search"]["ga"]:
+        raise WorkflowConfigError("config random_search.ga must be {} with random_search.match: the matched "
+                                  "experiment's settings are the control's")
+    cfg = _ga_run_config(config["random_search"]["match"], task, ga_seed)
+    cfg.pop("race_factor", None)
+    try:
+        trainings = planned_trainings(cfg)
+    except GAConfigError as err:
+        raise WorkflowConfigError(f"config random_search.match: {err}") from None
+    cfg.update(scheme="random", elitism=0, rng_stream=1, population_size=trainings, generations=1)
     return cfg
 
 
@@ -117,6 +138,8 @@ for _i, _task in enumerate(config["compare"]["tasks"]):
     _check_task(f"compare.tasks[{_i}]", _task)
 for _task in config["compare"]["per_task"]:
     _check_task(f"compare.per_task key {_task!r}", _task)
+for _task in config["resources"]["train_per_task"]:
+    _check_task(f"resources.train_per_task key {_task!r}", _task)
 for _i, _name in enumerate(config["compare"]["param_sets"]):
     try:
         param_set(_name)
@@ -284,6 +307,12 @@ def run_dir(wildcards, output):
     return os.path.dirname(output[0])
 
 
+def checkpoint_of(wildcards, output):
+    """R/checkpoints/<run dir>.npz: outside the run directory, which the rule clears and Snakemake
+    deletes after a failure, and not an output, so a killed training's rerun resumes from it."""
+    return f"{res('checkpoints', os.path.relpath(os.path.dirname(output[0]), R))}.npz"
+
+
 def ga_config_params(wildcards):
     return GA_CONFIGS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]
 
@@ -343,8 +372,20 @@ def param_set_flags(wildcards):
     return train_flags(param_set(wildcards.param_set))
 
 
-TRAIN_RUNTIME = config["resources"]["train"]["runtime"]
-TRAIN_MEM_MB = config["resources"]["train"]["mem_mb"]
+def train_runtime(wildcards):
+    """resources.train.runtime, or the task's own in resources.train_per_task."""
+    return _train_resource(wildcards.task, "runtime")
+
+
+def train_mem_mb(wildcards):
+    """resources.train.mem_mb, or the task's own in resources.train_per_task."""
+    return _train_resource(wildcards.task, "mem_mb")
+
+
+def _train_resource(task, name):
+    return config["resources"]["train_per_task"].get(task, {}).get(name, config["resources"]["train"][name])
+
+
 STEP_RUNTIME = config["resources"]["ga_step"]["runtime"]
 STEP_MEM_MB = config["resources"]["ga_step"]["mem_mb"]
 
@@ -449,3 +490,35 @@ def default_targets(wildcards):
     if LATEX:
         targets.append(res("paper/report.pdf"))
     return targets
+
+
+# ---------------------------------------------------------------- damaged finished trainings
+
+
+def _damaged_runs():
+    """(run.json, problem) of each finished training of the DAG whose files disagree."""
+    runs = [path for family in RUN_FAMILIES for path in family_runs(family)]
+    runs += [path for run in ga_runs_all() for path in ga_run_files(*run)]
+    damaged = []
+    for path in runs:
+        try:
+            check_run_files(os.path.dirname(path))
+        except RecordError as err:
+            damaged.append((path, str(err)))
+    return damaged
+
+
+# A finished training whose progress.csv and run.json disagree (a truncated or damaged file) is
+# redone, not read: its run.json is renamed run.json.damaged (kept to look at until the rule
+# empties the directory), so the run counts as missing. From raw logs alone nothing can be
+# retrained, so there it stops the run. A dry run (whose flag is in output_settings while this file
+# is parsed) only says what would be redone; SLURM jobs, which parse this file again, leave it to
+# the main process.
+if workflow.is_main_process:
+    _dry = workflow.dryrun or getattr(workflow.output_settings, "dryrun", False)
+    for _path, _problem in _damaged_runs():
+        if config["raw_logs_only"]:
+            raise WorkflowConfigError(f"{_problem}: the raw logs are damaged (raw_logs_only: nothing can be retrained)")
+        print(f"{_problem}: {'this run would be' if _dry else 'the run is'} redone", file=sys.stderr)
+        if not _dry:
+            os.replace(_path, f"{_path}.damaged")

@@ -49,6 +49,7 @@ rule ga_evaluate:
         res(GA_RUN, GA_TRAINING, "run.json"),
     params:
         run_dir=run_dir,
+        checkpoint=checkpoint_of,
         index=ga_evaluate_index,
     log:
         log_of(GA_RUN, GA_TRAINING),
@@ -56,12 +57,14 @@ rule ga_evaluate:
         bench_of(GA_RUN, GA_TRAINING)
     threads: ga_train_threads
     resources:
-        runtime=TRAIN_RUNTIME,
-        mem_mb=TRAIN_MEM_MB,
+        runtime=train_runtime,
+        mem_mb=train_mem_mb,
     shell:
-        # A clean directory: an interrupted attempt may have left a progress.csv behind.
+        # A clean directory: an interrupted attempt may have left a progress.csv behind (its
+        # checkpoint, elsewhere, carries the epochs it trained).
         "rm -rf {params.run_dir:q} && "
-        "gaher ga evaluate --population {input:q} --index {params.index} --out {params.run_dir:q} > {log:q} 2>&1"
+        "gaher ga evaluate --population {input:q} --index {params.index} --checkpoint {params.checkpoint:q} "
+        "--out {params.run_dir:q} > {log:q} 2>&1"
 
 
 rule ga_assess:

@@ -8,6 +8,7 @@ rule tau_sweep_train:
         progress=res(TAU_SWEEP_RUN, "progress.csv"),
     params:
         run_dir=run_dir,
+        checkpoint=checkpoint_of,
         flags=tau_sweep_flags,
     log:
         log_of(TAU_SWEEP_RUN),
@@ -15,12 +16,12 @@ rule tau_sweep_train:
         bench_of(TAU_SWEEP_RUN)
     threads: tau_sweep_threads
     resources:
-        runtime=TRAIN_RUNTIME,
-        mem_mb=TRAIN_MEM_MB,
+        runtime=train_runtime,
+        mem_mb=train_mem_mb,
     shell:
         "rm -rf {params.run_dir:q} && "
         "gaher train --task {wildcards.task} --seed {wildcards.seed} --polyak {wildcards.polyak} "
-        "{params.flags} --no-stop --out {params.run_dir:q} > {log:q} 2>&1"
+        "{params.flags} --no-stop --checkpoint {params.checkpoint:q} --out {params.run_dir:q} > {log:q} 2>&1"
 
 
 rule compare_train_param_set:
@@ -29,6 +30,7 @@ rule compare_train_param_set:
         progress=res(COMPARE_SET_RUN, "progress.csv"),
     params:
         run_dir=run_dir,
+        checkpoint=checkpoint_of,
         flags=compare_flags,
         param_set=param_set_flags,
     log:
@@ -37,12 +39,12 @@ rule compare_train_param_set:
         bench_of(COMPARE_SET_RUN)
     threads: compare_threads
     resources:
-        runtime=TRAIN_RUNTIME,
-        mem_mb=TRAIN_MEM_MB,
+        runtime=train_runtime,
+        mem_mb=train_mem_mb,
     shell:
         "rm -rf {params.run_dir:q} && "
         "gaher train --task {wildcards.task} --seed {wildcards.seed} {params.param_set} "
-        "{params.flags} --out {params.run_dir:q} > {log:q} 2>&1"
+        "{params.flags} --checkpoint {params.checkpoint:q} --out {params.run_dir:q} > {log:q} 2>&1"
 
 
 rule compare_train_ga:
@@ -53,6 +55,7 @@ rule compare_train_ga:
         progress=res(COMPARE_GA_RUN, "progress.csv"),
     params:
         run_dir=run_dir,
+        checkpoint=checkpoint_of,
         flags=compare_flags,
     log:
         log_of(COMPARE_GA_RUN),
@@ -60,9 +63,9 @@ rule compare_train_ga:
         bench_of(COMPARE_GA_RUN)
     threads: compare_threads
     resources:
-        runtime=TRAIN_RUNTIME,
-        mem_mb=TRAIN_MEM_MB,
+        runtime=train_runtime,
+        mem_mb=train_mem_mb,
     shell:
         "rm -rf {params.run_dir:q} && "
         "gaher train --task {wildcards.task} --seed {wildcards.seed} --params-from {input.best:q} "
-        "{params.flags} --out {params.run_dir:q} > {log:q} 2>&1"
+        "{params.flags} --checkpoint {params.checkpoint:q} --out {params.run_dir:q} > {log:q} 2>&1"

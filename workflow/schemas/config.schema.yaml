@@ -175,14 +175,22 @@ properties:
         description: "overrides of the shared `ga` block for this experiment ({} = none)"
   random_search:
     description: >-
-      Beyond the paper, the control a GA must beat: per task and seed, as many random genomes of all
-      six parameters as a GA run of the shared `ga` block evaluates (population_size x generations,
-      the same decoding, bounds, training seed and cap), the best trained in the comparison.
+      Beyond the paper, the control a GA must beat: per task and seed, random genomes with the GA's
+      decoding, bounds, training seed and cap, the best trained in the comparison. With `match`
+      left null: as many genomes of all six parameters as a GA run of the shared `ga` block
+      evaluates (population_size x generations), drawn from the GA's own stream. With `match` an
+      experiment: that experiment's parameters and settings, as many trainings as one of its GA
+      runs plans, in one generation, from a stream of its own (docs/ga.md, "Random streams").
     type: object
     default: {}
     additionalProperties: false
     properties:
       enabled: {type: boolean, default: false, description: "run this experiment"}
+      match:
+        type: ["null", string]
+        enum: [null, polyak_gamma, all]
+        default: null
+        description: "the GA experiment this random search is the control of (null: the shared `ga` block, as before)"
       runs:
         $ref: "#/$defs/ga_experiment_runs"
         default: []
@@ -238,6 +246,18 @@ properties:
         properties:
           runtime: {type: integer, minimum: 1, default: 720, description: "minutes"}
           mem_mb: {type: integer, minimum: 100, default: 4000, description: "memory in MB"}
+      train_per_task:
+        description: >-
+          a task's own training runtime or memory where it differs from `train` (DoorOpening's
+          robosuite envs need several times Fetch's memory; bench/peak_rss.py measures each task)
+        type: object
+        default: {}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            runtime: {type: integer, minimum: 1, description: "minutes"}
+            mem_mb: {type: integer, minimum: 100, description: "memory in MB"}
       ga_step:
         description: a GA bookkeeping step (config, init, assess, breed, best)
         type: object

@@ -303,6 +303,11 @@ class DoorOpeningEnv(GoalEnv):
         reward = float(self.compute_reward(obs["achieved_goal"], self._desired_goal, info))
         return obs, reward, False, truncated, info
 
+    def rng_streams(self) -> dict[str, np.random.Generator]:
+        """The generators the next reset draws from: this env's and robosuite's (door placement,
+        joint noise); a checkpoint saves both (gaher.rollout.env_streams)."""
+        return {"np_random": self.np_random, "robosuite": self.robosuite_env.rng}
+
     def pop_episode_stats(self) -> list[dict[str, Any]]:
         """Diagnostics of the episodes finished since the last call: group (the start state, marked
         where theta* is below the test range), goal angle, whether the door moved more than

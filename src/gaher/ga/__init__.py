@@ -4,7 +4,13 @@ The Snakefile imports :func:`load_ga_config` and :func:`evaluations_in_generatio
 are ``gaher ga init | evaluate | assess | breed | best | run`` (see docs/ga.md).
 """
 
-from gaher.ga.config import GAConfigError, evaluations_in_generation, load_ga_config, validate_ga_config
+from gaher.ga.config import (
+    GAConfigError,
+    evaluations_in_generation,
+    load_ga_config,
+    planned_trainings,
+    validate_ga_config,
+)
 from gaher.ga.encoding import Encoding
 from gaher.ga.population import GAError, assess, best_individual, breed, initial_population
 
@@ -18,5 +24,6 @@ __all__ = [
     "evaluations_in_generation",
     "initial_population",
     "load_ga_config",
+    "planned_trainings",
     "validate_ga_config",
 ]

@@ -49,10 +49,16 @@ def _evaluate(args: argparse.Namespace) -> int:
     settings = training_settings(config, population, ind["params"])
     # The training runs through the trainer's own entry point, so the GA never imports torch or MuJoCo.
     command = [sys.executable, "-m", "gaher", "train", *train_argv(settings), "--out", str(out)]
-    done = subprocess.run(command, check=False)
-    if done.returncode != 0:
+    if args.checkpoint is not None:
+        command += ["--checkpoint", args.checkpoint]
+    try:
+        returncode = subprocess.run(command, check=False).returncode
+    except KeyboardInterrupt:
+        # Ctrl-C reaches the training too, which says so in one line; this step adds none.
+        return 130
+    if returncode != 0:
         print(f"gaher ga evaluate: training of {ind['id']} in {out} failed (gaher train exit code "
-              f"{done.returncode})", file=sys.stderr)
+              f"{returncode})", file=sys.stderr)
         return 1
     return 0
 
@@ -107,6 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--population", required=True, help="genNNN.json")
     p.add_argument("--index", required=True, type=int, help="individual index, from 0")
     p.add_argument("--out", required=True, help="run directory to write")
+    p.add_argument("--checkpoint", help="the training's checkpoint file (gaher train --checkpoint; default: in --out)")
     p.set_defaults(func=_evaluate)
 
     p = sub.add_parser("assess", help="read the runs of a generation and fill in fitness")

@@ -57,6 +57,10 @@ OPTIONS: dict[str, Any] = {
     # "env_steps": fitness 1 / env steps to the threshold, measured by tests every fine_test_cycles cycles.
     "fitness": "epochs",
     "fine_test_cycles": None,
+    # An integer k: generation g draws from numpy.random.default_rng([seed, g, k]) instead of
+    # default_rng([seed, g]), a stream that shares no draw with a GA of the same seed (random search
+    # matched to a GA uses k = 1; docs/ga.md, "Random streams").
+    "rng_stream": None,
 }
 """Options beyond the paper. Each is off unless given, and a config that leaves them out validates to
 exactly the fields of DEFAULTS (so the GA files of earlier runs stay byte-identical)."""
@@ -166,6 +170,9 @@ def _options(cfg: dict[str, Any]) -> None:
             raise GAConfigError(f"race_factor = {factor!r} must be a number >= 1 (or null: no racing)")
         if not _is_int(cfg["train"].get("epochs")):
             raise GAConfigError("race_factor needs train.epochs, the cap that racing lowers")
+    stream = cfg.get("rng_stream")
+    if stream is not None and (not _is_int(stream) or stream < 1):
+        raise GAConfigError(f"rng_stream = {stream!r} must be an integer >= 1 (or null: the GA's own stream)")
     if "fitness" in cfg:
         _choice_field(cfg, "fitness", FITNESS)
     cycles = cfg.get("fine_test_cycles")
@@ -290,3 +297,14 @@ def evaluations_in_generation(config: dict[str, Any], generation: int) -> int:
     if cfg["scheme"] == "steady_state" and generation > 0:
         return 2 * cfg["pairs"]
     return cfg["population_size"]
+
+
+def planned_trainings(config: dict[str, Any]) -> int:
+    """The trainings a GA run plans: every evaluation but the elites, which the fitness cache serves.
+
+    A child identical to an earlier genome is a cache hit too, so a run may train fewer; this is the
+    budget a control (random search) is matched to.
+    """
+    cfg = validate_ga_config(config)
+    elites = cfg["elitism"] if cfg["scheme"] == "generational" else 0
+    return sum(evaluations_in_generation(cfg, g) - (elites if g > 0 else 0) for g in range(cfg["generations"]))

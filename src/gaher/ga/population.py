@@ -114,8 +114,10 @@ def _file(config: dict[str, Any], generation: int, individuals: list[dict[str, A
 
 
 def generation_rng(config: dict[str, Any], generation: int) -> np.random.Generator:
-    """The one Generator that makes generation ``generation`` (GA seed and generation number)."""
-    return np.random.default_rng([config["seed"], generation])
+    """The one Generator that makes generation ``generation``: GA seed and generation number, and
+    the config's ``rng_stream`` where it has one (a stream of its own, e.g. random search's)."""
+    stream = config.get("rng_stream")
+    return np.random.default_rng([config["seed"], generation] + ([] if stream is None else [stream]))
 
 
 def initial_population(config: dict[str, Any]) -> dict[str, Any]:
