@@ -391,3 +391,62 @@ def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
 
     with pytest.raises(ValueError, match=r"arm 'plain'.*'random'"):
         tables.ga_study_table([("plain", "random", progress, best, epochs)])
+
+
+# ---------------------------------------------------------------- censored runs: shares, medians, paired tests
+
+
+def test_reached_share_counts_each_run_from_its_epoch_on_and_never_the_censored():
+    share = statistics.reached_share([2, np.nan, 1, 2], max_epoch=3)
+    assert share.tolist() == [0.25, 0.75, 0.75]
+    assert np.isnan(statistics.reached_share([], 2)).all()
+
+
+def test_median_interval_of_ten_runs_is_the_second_and_ninth_order_statistics():
+    m = statistics.median_interval([5, 1, 9, 3, 7, 2, 8, 4, 6, 10])
+    assert (m.median, m.low, m.high, m.n) == (5.5, 2.0, 9.0, 10)
+    assert m.coverage == pytest.approx(1 - 2 * 11 / 1024)  # P(Binomial(10, 1/2) <= 1) = 11/1024
+
+
+def test_median_interval_with_censored_runs_and_few_seeds():
+    # Three seeds: the interval is the range, its coverage 75%; a censored run is an infinite bound.
+    m = statistics.median_interval([10, np.nan, 12])
+    assert (m.median, m.low, m.high) == (12.0, 10.0, math.inf) and m.coverage == pytest.approx(0.75)
+    # At most half reached: no median, whatever the others took.
+    assert math.isnan(statistics.median_interval([3, np.nan, np.nan, 4]).median)
+    one = statistics.median_interval([7])
+    assert (one.median, one.low, one.high, one.n, one.coverage) == (7.0, 7.0, 7.0, 1, 0.0)
+
+
+def test_paired_permutation_test_is_exact_and_counts_censored_runs_at_the_cap_plus_one():
+    # Differences 14, 13, 20 (the third: never reached in 50 -> 51 - 31): all 8 sign flips, only
+    # the all-positive and all-negative reach the observed |mean|.
+    test = statistics.paired_permutation_test([24, 23, np.nan], [10, 10, 31], censored_at=51)
+    assert (test.n, test.faster, test.slower) == (3, 3, 0)
+    assert test.mean_difference == pytest.approx((14 + 13 + 20) / 3) and test.p_value == 0.25
+    # Ties count in neither direction; all ties give p = 1.
+    tied = statistics.paired_permutation_test([5, np.nan], [5, np.nan], censored_at=11)
+    assert (tied.faster, tied.slower, tied.mean_difference, tied.p_value) == (0, 0, 0.0, 1.0)
+    # n = 1 can never be significant.
+    assert statistics.paired_permutation_test([30], [10], censored_at=51).p_value == 1.0
+    # Ten seeds all faster: p = 2 / 1024.
+    ten = statistics.paired_permutation_test([20] * 10, [10] * 10, censored_at=51)
+    assert ten.p_value == pytest.approx(2 / 1024)
+    with pytest.raises(ValueError, match="equal lengths"):
+        statistics.paired_permutation_test([1, 2], [1], censored_at=3)
+
+
+def test_the_paired_table_pairs_each_variant_with_the_original_on_shared_seeds(compare_runs):
+    runs, _ = logs.load_runs(compare_runs, "compare")
+    table = tables.paired_table(runs)
+    assert table["variant"].tolist() == ["all-ga0", "polyak_gamma-ga0", "polyak_gamma-ga1"]
+    both = table.set_index("variant").loc["all-ga0"]
+    # original: seed 1 epoch 3, seed 2 never (cap 4 -> 5); all-ga0: 1 and 2.
+    assert (both["pairs"], both["baseline_reached"], both["reached"]) == (2, 1, 2)
+    assert both["mean_difference"] == pytest.approx(((3 - 1) + (5 - 2)) / 2) and both["p_value"] == 0.5
+    assert math.isnan(both["baseline_median"]) and both["median"] == 1.5  # 1 of 2: not more than half
+    one = table.set_index("variant").loc["polyak_gamma-ga0"]
+    assert one["pairs"] == 1 and one["p_value"] == 1.0  # only seed 1 is shared
+    shown = tables.paired_display(table)
+    assert shown.loc[0, "Original: median epochs [interval]"] == "n/a (at most half reached) [3, > 4]"
+    assert shown.loc[0, "Interval coverage"] == "50% (the range)"

@@ -97,3 +97,22 @@ rule table_epochs:
     shell:
         "gaher analysis table-epochs --runs {input:q} --resamples {params.resamples} --seed {params.seed} "
         "--confidence {params.confidence} --out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
+
+
+rule table_paired:
+    input:
+        res("tables/runs_compare.csv"),
+    output:
+        csv=res("tables/table_paired.csv"),
+        md=res("tables/table_paired.md"),
+        tex=res("tables/table_paired.tex"),
+    params:
+        confidence=ANALYSIS["confidence"],
+    log:
+        analysis_log("table_paired"),
+    benchmark:
+        analysis_bench("table_paired")
+    localrule: True
+    shell:
+        "gaher analysis table-paired --runs {input:q} --confidence {params.confidence} "
+        "--out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"

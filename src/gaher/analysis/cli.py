@@ -88,6 +88,16 @@ def _table_epochs(args: argparse.Namespace) -> int:
     return 0
 
 
+def _table_paired(args: argparse.Namespace) -> int:
+    long = tables.paired_table(tables.read_table(args.runs), confidence=args.confidence)
+
+    def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
+        return tables.paired_display(frame)
+
+    _write_table(long, display, args.out)
+    return 0
+
+
 def _study_arms(specs: list[str]) -> list[tuple[str, str, Path]]:
     """``--arm LABEL=RESULTS_DIR:EXPERIMENT`` -> (label, experiment, the arm's tables directory)."""
     arms = []
@@ -202,6 +212,13 @@ def build_parser() -> argparse.ArgumentParser:
     _bootstrap_args(p)
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_epochs)
+
+    p = sub.add_parser("table-paired", help="each compare variant against the original parameters on the seeds "
+                       "both trained: medians with distribution-free intervals, an exact paired test")
+    p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
+    p.add_argument("--confidence", type=float, default=0.95, help="coverage asked of the medians' intervals")
+    p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
+    p.set_defaults(func=_table_paired)
 
     p = sub.add_parser("table-ga-study", help="a GA study's arms side by side: compute spent, best found, held out")
     p.add_argument("--arm", required=True, action="append",

@@ -81,3 +81,87 @@ def threshold_intervals(frame: pd.DataFrame, seed: int, keys: Sequence[str], n_r
                           rng_for(seed, *keys, what), n_resamples, confidence)
         for column, what in (("epochs_to_threshold", "epochs"), ("env_steps_to_threshold", "env_steps"))
     )
+
+
+# ---------------------------------------------------------------- censored epochs to the threshold
+# A run that never reached the threshold within its cap is censored: its epochs to the threshold
+# are only known to exceed the cap. A mean over the runs that reached it then flatters a set that
+# often fails, so the comparison also reports the share reached by each epoch, the median with a
+# distribution-free interval, and a paired test over the seeds both sets trained.
+
+
+def reached_share(epochs_to_threshold: Sequence[float], max_epoch: int) -> np.ndarray:
+    """Share of the runs that had reached the threshold by each epoch 1..max_epoch (NaN = never)."""
+    x = np.asarray(epochs_to_threshold, dtype=float)
+    if x.size == 0:
+        return np.full(max_epoch, np.nan)
+    epochs = np.arange(1, max_epoch + 1)
+    return (x[None, :] <= epochs[:, None]).sum(axis=1) / x.size  # NaN <= e is False
+
+
+@dataclass(frozen=True)
+class MedianInterval:
+    """Median epochs over ``n`` runs (censored ones count as beyond every cap: inf) and its
+    distribution-free interval [low, high] (order statistics, coverage >= ``coverage``); inf
+    where the order statistic is a censored run; the median is NaN unless more than half reached."""
+
+    median: float
+    low: float
+    high: float
+    n: int
+    coverage: float
+
+
+def median_interval(epochs_to_threshold: Sequence[float], confidence: float = 0.95) -> MedianInterval:
+    """The median and its order-statistic interval [x_(j), x_(n+1-j)], j the largest with
+    P(Binomial(n, 1/2) < j) <= (1 - confidence) / 2; for n < 6 no j qualifies at 95%, and the
+    interval is the range [x_(1), x_(n)] with its coverage 1 - 2^(1-n) stated."""
+    from math import comb
+
+    x = np.sort(np.where(np.isnan(np.asarray(epochs_to_threshold, dtype=float)), np.inf,
+                         np.asarray(epochs_to_threshold, dtype=float)))
+    n = int(x.size)
+    if n == 0:
+        return MedianInterval(float("nan"), float("nan"), float("nan"), 0, float("nan"))
+    reached = int(np.isfinite(x).sum())
+    median = float(np.median(x)) if 2 * reached > n else float("nan")
+    cdf = np.cumsum([comb(n, k) for k in range(n + 1)]) / 2.0**n  # P(B <= k)
+    j = 1
+    for candidate in range(1, n // 2 + 1):
+        if cdf[candidate - 1] <= (1.0 - confidence) / 2.0:
+            j = candidate
+    coverage = 1.0 - 2.0 * float(cdf[j - 1])
+    return MedianInterval(median, float(x[j - 1]), float(x[n - j]), n, coverage)
+
+
+@dataclass(frozen=True)
+class PairedTest:
+    """An exact paired sign-flip permutation test of mean(a - b) over ``n`` pairs (two-sided)."""
+
+    n: int
+    mean_difference: float
+    faster: int
+    slower: int
+    p_value: float
+
+
+def paired_permutation_test(a: Sequence[float], b: Sequence[float], censored_at: float) -> PairedTest:
+    """Exact two-sided test of a - b = 0 by flipping the sign of each pair's difference (2^n
+    assignments), with a never-reached run (NaN) counted at ``censored_at`` (the cap + 1: the
+    least it could be). ``faster``: pairs where b < a; ``slower``: b > a; ties count in neither.
+    p is the share of assignments whose |mean| is at least the observed one (n = 1 gives 1)."""
+    x = np.where(np.isnan(np.asarray(a, dtype=float)), censored_at, np.asarray(a, dtype=float))
+    y = np.where(np.isnan(np.asarray(b, dtype=float)), censored_at, np.asarray(b, dtype=float))
+    if x.shape != y.shape:
+        raise ValueError(f"paired values need equal lengths, got {x.size} and {y.size}")
+    d = x - y
+    n = int(d.size)
+    if n == 0:
+        return PairedTest(0, float("nan"), 0, 0, float("nan"))
+    if n > 20:
+        raise ValueError(f"the exact test enumerates 2^n sign assignments; n = {n} > 20")
+    signs = 1 - 2 * ((np.arange(2**n)[:, None] >> np.arange(n)[None, :]) & 1)
+    means = np.abs((signs * d[None, :]).mean(axis=1))
+    observed = abs(float(d.mean()))
+    p = float(np.mean(means >= observed - 1e-12))
+    return PairedTest(n, float(d.mean()), int((d > 0).sum()), int((d < 0).sum()), p)

@@ -9,11 +9,12 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
+import numpy as np
 import pandas as pd
 
 from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, fmt_steps_interval, tex_escape
 from gaher.analysis.logs import with_int_columns
-from gaher.analysis.statistics import threshold_intervals
+from gaher.analysis.statistics import median_interval, paired_permutation_test, threshold_intervals
 from gaher.atomic import write_text_atomic
 from gaher.layout import ALL_SIX, POLYAK_GAMMA, RANDOM_SEARCH
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
@@ -275,3 +276,72 @@ def render_latex(frame: pd.DataFrame, raw_columns: Sequence[str] = ()) -> str:
                  for row in frame.itertuples(index=False))
     lines += [r"\bottomrule", r"\end{tabular}"]
     return "\n".join(lines) + "\n"
+
+
+PAIRED_COLUMNS = ["task", "variant", "method", "baseline", "pairs", "max_epochs", "baseline_reached",
+                  "reached", "baseline_median", "baseline_median_low", "baseline_median_high", "median",
+                  "median_low", "median_high", "median_coverage", "mean_difference", "faster", "slower", "p_value"]
+PAIRED_DISPLAY_COLUMNS = ["Task", "Parameters", "Seeds (paired)", "Reached", "Median epochs [interval]",
+                          "Interval coverage", "Original: reached", "Original: median epochs [interval]",
+                          "Original - these (epochs, mean)", "Faster / slower on", "p (exact, two-sided)"]
+
+
+def paired_table(runs: pd.DataFrame, baseline: str = ORIGINAL, confidence: float = 0.95) -> pd.DataFrame:
+    """Each compare variant against ``baseline`` on the seeds both trained, per task.
+
+    A run that never reached the threshold within ``max_epochs`` is censored: it counts as never in
+    the medians (distribution-free order-statistic intervals, gaher.analysis.statistics.median_interval)
+    and at max_epochs + 1 in the paired exact sign-flip test of the mean difference (baseline minus
+    variant: positive when the variant is faster).
+    """
+    rows = []
+    for task, frame in runs.groupby("task", sort=True):
+        base = frame[frame["variant"] == baseline].set_index("seed")
+        for variant, other in frame[frame["variant"] != baseline].groupby("variant", sort=True):
+            other = other.set_index("seed")
+            seeds = sorted(set(base.index) & set(other.index))
+            if not seeds:
+                continue
+            cap = int(max(base.loc[seeds, "max_epochs"].max(), other.loc[seeds, "max_epochs"].max()))
+            a = base.loc[seeds, "epochs_to_threshold"].to_numpy(dtype=float, na_value=np.nan)
+            b = other.loc[seeds, "epochs_to_threshold"].to_numpy(dtype=float, na_value=np.nan)
+            test = paired_permutation_test(a, b, censored_at=cap + 1)
+            ma, mb = median_interval(a, confidence), median_interval(b, confidence)
+            rows.append({
+                "task": task, "variant": variant, "method": other["method"].iloc[0], "baseline": baseline,
+                "pairs": test.n, "max_epochs": cap, "baseline_reached": int(np.isfinite(a).sum()),
+                "reached": int(np.isfinite(b).sum()), "baseline_median": ma.median, "baseline_median_low": ma.low,
+                "baseline_median_high": ma.high, "median": mb.median, "median_low": mb.low,
+                "median_high": mb.high, "median_coverage": mb.coverage, "mean_difference": test.mean_difference,
+                "faster": test.faster, "slower": test.slower, "p_value": test.p_value,
+            })
+    return pd.DataFrame(rows, columns=PAIRED_COLUMNS)
+
+
+def _median_text(median: float, low: float, high: float, cap: int) -> str:
+    """'10 [9, 11]'; '> 50' for a bound beyond the cap; 'n/a (at most half reached)' without a median."""
+    def bound(value: float) -> str:
+        return f"> {cap}" if np.isinf(value) else fmt_number(value, 1)
+
+    if pd.isna(median):
+        return f"{NA} (at most half reached) [{bound(low)}, {bound(high)}]"
+    return f"{bound(median)} [{bound(low)}, {bound(high)}]"
+
+
+def paired_display(table: pd.DataFrame) -> pd.DataFrame:
+    """The paired comparison for reading; an interval from fewer than 6 seeds is their range."""
+    rows = []
+    for rec in table.itertuples(index=False):
+        rows.append({
+            "Task": rec.task, "Parameters": METHOD_LABELS.get(rec.variant, rec.variant),
+            "Seeds (paired)": str(rec.pairs), "Reached": f"{rec.reached}/{rec.pairs}",
+            "Median epochs [interval]": _median_text(rec.median, rec.median_low, rec.median_high, rec.max_epochs),
+            "Interval coverage": f"{rec.median_coverage:.0%}" + (" (the range)" if rec.pairs < 6 else ""),
+            "Original: reached": f"{rec.baseline_reached}/{rec.pairs}",
+            "Original: median epochs [interval]": _median_text(rec.baseline_median, rec.baseline_median_low,
+                                                               rec.baseline_median_high, rec.max_epochs),
+            "Original - these (epochs, mean)": fmt_number(rec.mean_difference, 1),
+            "Faster / slower on": f"{rec.faster} / {rec.slower} of {rec.pairs}",
+            "p (exact, two-sided)": fmt_number(rec.p_value, 3),
+        })
+    return pd.DataFrame(rows, columns=PAIRED_DISPLAY_COLUMNS)
