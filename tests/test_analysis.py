@@ -450,3 +450,8 @@ def test_the_paired_table_pairs_each_variant_with_the_original_on_shared_seeds(c
     shown = tables.paired_display(table)
     assert shown.loc[0, "Original: median epochs [interval]"] == "n/a (at most half reached) [3, > 4]"
     assert shown.loc[0, "Interval coverage"] == "50% (the range)"
+
+
+def test_tex_escape_writes_comparison_signs_that_render_in_the_default_font_encoding():
+    # A bare '>' in OT1 text prints as an inverted question mark ('success ¿= 0.85').
+    assert formatting.tex_escape("success >= 0.85, < 1") == r"success \textgreater{}= 0.85, \textless{} 1"

@@ -47,7 +47,9 @@ def count_text(counts: Iterable[int]) -> str:
 
 
 _TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
-                "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+                "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}",
+                # In LaTeX's default OT1 text encoding a bare > prints as an inverted question mark.
+                ">": r"\textgreater{}", "<": r"\textless{}"}
 
 
 def tex_escape(text: str) -> str:
