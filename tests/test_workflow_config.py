@@ -155,3 +155,16 @@ def test_each_shipped_memory_request_lies_above_the_measured_peak_of_what_it_tra
         need = 1.25 * (float(peak["peak_mb"]) + episodes * float(peak["buffer_kb_per_episode"]) / 1000)
         request = resources.get("train_per_task", {}).get(task, {}).get("mem_mb", resources["train"]["mem_mb"])
         assert request >= need, f"{name}: {task} x {workers} workers asks {request} MB, needs {need:.0f}"
+
+
+def test_the_two_readme_commands_are_make_targets_and_ci_runs_the_test_one():
+    readme = (REPO / "README.md").read_text()
+    assert "make run " in readme and "make test " in readme
+    for target, command in (("run", "snakemake --cores 2"), ("test", "pytest")):
+        done = subprocess.run(["make", "-n", "-W", "pyproject.toml", target], cwd=REPO, capture_output=True,
+                              text=True, timeout=60)
+        assert done.returncode == 0, done.stderr
+        lines = done.stdout.splitlines()
+        assert any("pip install --quiet torch==2.13.0" in line for line in lines)  # the set-up first
+        assert lines[-1].endswith(command), lines[-1]
+    assert "make test" in (REPO / ".ci" / "run").read_text()

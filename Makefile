@@ -1,0 +1,28 @@
+# Two commands from a fresh machine (README, "Quick start"). Each sets up .venv when it is missing
+# or pyproject.toml changed (the stamp .venv/.installed), then runs:
+#   make run     the default pipeline, `snakemake --cores 2` (config/config.yaml)
+#   make test    the test command, `pytest` (CI's .ci/run calls it too)
+# EXTRAS picks the install's extras (CI: make test EXTRAS=test,slurm).
+PYTHON ?= python3
+EXTRAS ?= test
+VENV := .venv
+comma := ,
+STAMP := $(VENV)/.installed-$(subst $(comma),-,$(EXTRAS))
+# The jobs' shell commands call `gaher` and `snakemake` from the venv.
+ENV := PATH="$(CURDIR)/$(VENV)/bin:$$PATH"
+
+.PHONY: run test
+
+run: $(STAMP)
+	$(ENV) snakemake --cores 2
+
+test: $(STAMP)
+	$(ENV) pytest
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/python -m pip install --quiet --upgrade pip
+	# The CPU wheel first: a bare torch requirement would pull a multi-GB CUDA build.
+	$(VENV)/bin/python -m pip install --quiet torch==2.13.0
+	$(VENV)/bin/python -m pip install --quiet -e ".[$(EXTRAS)]"
+	touch $@
