@@ -46,7 +46,7 @@ def test_plots_do_not_import_the_report_macros():
     assert "gaher.analysis.numbers" not in imports(SRC / "analysis" / "plots.py")
 
 
-@pytest.mark.parametrize("module", ["gaher.ga.cli", "gaher.analysis.cli"])
+@pytest.mark.parametrize("module", ["gaher.ga.cli", "gaher.analysis.cli", "gaher.status"])
 def test_the_ga_and_analysis_commands_run_without_loading_torch(module):
     code = f"import sys, {module}; print(sorted(m for m in ('torch', 'mujoco', 'robosuite') if m in sys.modules))"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)

@@ -159,10 +159,29 @@ def config_main(argv: list[str]) -> int:
     return 0
 
 
+def status_main(argv: list[str]) -> int:
+    """``gaher status [RESULTS_DIR] [--watch SECONDS]``: a study's progress from its files."""
+    import time
+
+    from gaher.status import report
+
+    parser = argparse.ArgumentParser(prog="gaher status", description="How far a study has got: GA generations, "
+                                     "trainings done / running / left, best so far, time left (gaher.status).")
+    parser.add_argument("results_dir", nargs="?", type=Path, default=Path("results/local"))
+    parser.add_argument("--watch", type=float, default=None, metavar="SECONDS", help="print again every SECONDS")
+    args = parser.parse_args(argv)
+    while True:
+        print(report(args.results_dir), flush=True)
+        if args.watch is None:
+            return 0
+        time.sleep(args.watch)
+        print()
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     commands = {"train": "one training run", "ga": "genetic algorithm steps", "analysis": "tables and figures",
-                "config": "check workflow config files"}
+                "config": "check workflow config files", "status": "how far a study has got"}
     if not argv or argv[0] not in commands:
         usage = "\n".join(f"  gaher {name:<9} {text}" for name, text in commands.items())
         print(f"usage: gaher COMMAND ...\n{usage}", file=sys.stderr)
@@ -181,6 +200,8 @@ def _dispatch(command: str, rest: list[str]) -> int:
         return train_main(rest)
     if command == "config":
         return config_main(rest)
+    if command == "status":
+        return status_main(rest)
     if command == "ga":
         from gaher.ga.cli import main as ga_main
 

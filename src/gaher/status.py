@@ -1,0 +1,197 @@
+"""`gaher status RESULTS_DIR`: how far a long study has got, from the files its runs write.
+
+Reads only what the trainings and GA steps write (run.json, progress.csv after every epoch, the
+GA's config.json, genNNN.json and genNNN.assessed.json, best.json, the training's lock file), so
+it works while Snakemake runs, after it was stopped, and on committed raw logs. A training is
+*running* while a process holds its run directory's lock (gaher.trainer), *stopped* when it has
+epochs but neither a run.json nor a lock holder (its rerun resumes from the checkpoint).
+Nothing here imports torch, MuJoCo or Snakemake.
+"""
+
+from __future__ import annotations
+
+import csv
+import fcntl
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from gaher import layout
+from gaher.ga.config import evaluations_in_generation, validate_ga_config
+from gaher.records import RUN_JSON
+
+LOCK_NAME = ".gaher-train.lock"
+"""The lock a running `gaher train` holds in its run directory (gaher.trainer takes it)."""
+
+
+@dataclass
+class Training:
+    """One run directory: its state, epochs so far, last test success and mean seconds per epoch."""
+
+    path: Path
+    state: str  # "done", "diverged", "error", "cached", "running", "stopped", "not started"
+    epochs: int = 0
+    last_success: float | None = None
+    seconds_per_epoch: float | None = None
+    epochs_to_threshold: int | None = None
+    cap: int | None = None
+
+
+def _progress(run_dir: Path) -> tuple[int, float | None, float | None]:
+    """(epochs logged, last test success, mean wall seconds per epoch) of progress.csv."""
+    path = run_dir / "progress.csv"
+    if not path.exists():
+        return 0, None, None
+    try:
+        with path.open(newline="") as handle:
+            rows = list(csv.DictReader(handle))
+    except OSError:
+        return 0, None, None
+    if not rows:
+        return 0, None, None
+    wall = float(rows[-1]["wall_s"])
+    return len(rows), float(rows[-1]["test/success_rate"]), wall / len(rows)
+
+
+def _locked(run_dir: Path) -> bool:
+    """Whether a process holds the run directory's training lock right now."""
+    path = run_dir / LOCK_NAME
+    if not path.exists():
+        return False
+    with path.open("a") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(handle, fcntl.LOCK_UN)
+    return False
+
+
+def training(run_dir: Path) -> Training:
+    """The state of one training from its directory's files."""
+    epochs, last, per_epoch = _progress(run_dir)
+    record_path = run_dir / RUN_JSON
+    if record_path.exists():
+        try:
+            record: dict[str, Any] = json.loads(record_path.read_text())
+        except (OSError, json.JSONDecodeError):
+            return Training(run_dir, "error", epochs, last, per_epoch)
+        status = record.get("status")
+        state = {"ok": "done", "diverged": "diverged", "cached": "cached"}.get(status, "error")
+        cap = (record.get("config") or {}).get("epochs")
+        return Training(run_dir, state, epochs, last, per_epoch, record.get("epochs_to_threshold"), cap)
+    if _locked(run_dir):
+        return Training(run_dir, "running", epochs, last, per_epoch)
+    return Training(run_dir, "stopped" if epochs else "not started", epochs, last, per_epoch)
+
+
+@dataclass
+class GARun:
+    directory: Path
+    generations_planned: int
+    generations_assessed: int
+    trainings: list[Training]
+    trainings_left: int
+    best: dict[str, Any] | None
+    cap: int
+    searched: list[str]
+
+
+def ga_run(directory: Path) -> GARun:
+    """A GA run from its config.json, generation files, training directories and best.json."""
+    config = validate_ga_config(json.loads((directory / "config.json").read_text()))
+    planned = config["generations"]
+    assessed = sum((directory / f"gen{g:03d}.assessed.json").exists() for g in range(planned))
+    trainings: list[Training] = []
+    left = 0
+    best = None
+    for g in range(planned):
+        population = directory / f"gen{g:03d}.json"
+        if not population.exists():
+            # Not bred yet: at most every evaluation trains (the cache may serve some).
+            left += evaluations_in_generation(config, g)
+            continue
+        individuals = json.loads(population.read_text())["individuals"]
+        for ind in individuals:
+            if ind["evaluation"] != "train":
+                continue
+            state = training(directory / layout.ga_training_dir(g, ind["index"]))
+            trainings.append(state)
+            left += state.state in ("not started", "stopped", "running")
+    for g in range(planned - 1, -1, -1):
+        path = directory / f"gen{g:03d}.assessed.json"
+        if path.exists():
+            candidates = [ind for f in range(g + 1) for ind in
+                          json.loads((directory / f"gen{f:03d}.assessed.json").read_text())["individuals"]]
+            best = max(candidates, key=lambda ind: ind["fitness"])
+            break
+    if (directory / "best.json").exists():
+        best = json.loads((directory / "best.json").read_text())
+    return GARun(directory, planned, assessed, trainings, left, best, int(config["train"].get("epochs", 50)),
+                 list(config["searched"]))
+
+
+def _runs_under(root: Path) -> list[Path]:
+    """Training directories (seed<k>) under root/runs."""
+    return sorted(p for p in (root / "runs").glob("*/*/*/seed*") if p.is_dir())
+
+
+def _fmt(value: float | None, text: str = "{:.3f}") -> str:
+    return "-" if value is None or (isinstance(value, float) and math.isnan(value)) else text.format(value)
+
+
+def _hours(seconds: float) -> str:
+    return f"{seconds / 3600:.1f} h"
+
+
+def report(results_dir: Path) -> str:
+    """The status text of a results directory (empty or missing: says so)."""
+    lines: list[str] = [f"gaher status {results_dir}"]
+    if not results_dir.is_dir():
+        return "\n".join([*lines, "  no such directory: nothing has run"])
+    rates = [t.seconds_per_epoch for p in _runs_under(results_dir)
+             if (t := training(p)).seconds_per_epoch is not None]
+    ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob("*/*/ga*/config.json"))
+    seconds_left = 0.0
+    known_rate = False
+    for directory in ga_dirs:
+        run = ga_run(directory)
+        experiment, task, seed = layout.parse_ga_run(directory)
+        done = [t for t in run.trainings if t.state in ("done", "diverged")]
+        running = [t for t in run.trainings if t.state == "running"]
+        rates += [t.seconds_per_epoch for t in run.trainings if t.seconds_per_epoch is not None]
+        lines.append(f"GA {experiment} {task} ga{seed}: generations {run.generations_assessed}/"
+                     f"{run.generations_planned} assessed; trainings {len(done)} done, {len(running)} running, "
+                     f"{run.trainings_left} left")
+        if run.best is not None:
+            params = ", ".join(f"{k} {run.best['params'][k]}" for k in run.searched)
+            lines.append(f"  best so far: {run.best['id']} ({params}), epochs to threshold "
+                         f"{_fmt(run.best.get('epochs_to_threshold'), '{}')}")
+        for t in [*running, *(t for t in run.trainings if t.state == "stopped")]:
+            lines.append(f"  {t.state} {t.path.relative_to(results_dir)}: epoch {t.epochs}, "
+                         f"last test success {_fmt(t.last_success)}, {_fmt(t.seconds_per_epoch, '{:.0f}')} s/epoch")
+        if rates:
+            known_rate = True
+            rate = sum(rates) / len(rates)
+            started = sum(max(run.cap - t.epochs, 0) for t in run.trainings if t.state in ("running", "stopped"))
+            unstarted = run.trainings_left - len([t for t in run.trainings if t.state in ("running", "stopped")])
+            seconds_left += rate * (started + unstarted * run.cap)
+    compare = [training(p) for p in _runs_under(results_dir)]
+    if compare:
+        by_state: dict[str, int] = {}
+        for t in compare:
+            by_state[t.state] = by_state.get(t.state, 0) + 1
+        lines.append("trainings under runs/: " + ", ".join(f"{n} {s}" for s, n in sorted(by_state.items())))
+        for t in compare:
+            if t.state in ("running", "stopped"):
+                lines.append(f"  {t.state} {t.path.relative_to(results_dir)}: epoch {t.epochs}, "
+                             f"last test success {_fmt(t.last_success)}, {_fmt(t.seconds_per_epoch, '{:.0f}')} s/epoch")
+    if not ga_dirs and not compare:
+        lines.append("  nothing has run yet")
+    if known_rate:
+        rate = sum(rates) / len(rates)
+        lines.append(f"time left for the GA runs, at most (every training to its cap, {rate:.0f} s per epoch "
+                     f"measured): {_hours(seconds_left)} of one core")
+    return "\n".join(lines)

@@ -1,0 +1,75 @@
+"""`gaher status`: a study's progress from hand-made result trees (finished, running, diverged, empty)."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+from gaher.atomic import write_json_atomic
+from gaher.ga.population import initial_population
+from gaher.status import report, training
+from gaher.trainer import _exclusive, progress_csv
+
+
+def _progress(run_dir: Path, success: list[float], seconds_per_epoch: float = 10.0) -> None:
+    rows = [{"epoch": e, "env_steps": 100 * e, "episodes": e, "updates": e, "wall_s": seconds_per_epoch * e,
+             "test/success_rate": s, "train/success_rate": 0.0, "test/mean_Q": -1.0, "train/critic_loss": 0.1,
+             "train/actor_loss": 0.1} for e, s in enumerate(success, 1)]
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "progress.csv").write_text(progress_csv(rows))
+
+
+def _finished(run_dir: Path, success: list[float], status: str = "ok", cap: int = 5) -> None:
+    _progress(run_dir, success)
+    reached = next((e for e, s in enumerate(success, 1) if s >= 0.85), None)
+    write_json_atomic(run_dir / "run.json", {"status": status, "epochs_to_threshold": reached,
+                                             "epochs_run": len(success), "config": {"epochs": cap}})
+
+
+def test_an_empty_or_missing_tree_says_nothing_has_run(tmp_path):
+    assert "nothing has run" in report(tmp_path / "missing")
+    assert "nothing has run yet" in report(tmp_path)
+
+
+def test_finished_running_stopped_and_diverged_trainings_of_a_comparison(tmp_path):
+    base = tmp_path / "runs" / "compare" / "FetchPush-v4"
+    _finished(base / "original" / "seed100", [0.2, 0.9])
+    _finished(base / "original" / "seed101", [0.1], status="diverged")
+    _progress(base / "paper_table1" / "seed100", [0.3, 0.6, 0.7])
+    _progress(base / "paper_table1" / "seed101", [0.5])
+    assert training(base / "original" / "seed100").state == "done"
+    assert training(base / "original" / "seed101").state == "diverged"
+    with _exclusive(base / "paper_table1" / "seed100"):  # a training holds its lock while it writes
+        text = report(tmp_path)
+    assert "trainings under runs/: 1 diverged, 1 done, 1 running, 1 stopped" in text
+    assert ("running runs/compare/FetchPush-v4/paper_table1/seed100: epoch 3, last test success 0.700, "
+            "10 s/epoch") in text
+    assert "stopped runs/compare/FetchPush-v4/paper_table1/seed101: epoch 1" in text
+    assert training(base / "paper_table1" / "seed100").state == "stopped"  # the lock is gone
+
+
+def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path):
+    directory = tmp_path / "ga" / "polyak_gamma" / "FetchPush-v4" / "ga0"
+    config = {"population_size": 3, "generations": 2, "searched": ["polyak", "gamma"], "seed": 0,
+              "train": {"task": "FetchPush-v4", "epochs": 5}}
+    population = initial_population(config)
+    write_json_atomic(directory / "config.json", population["config"])
+    write_json_atomic(directory / "gen000.json", population)
+    _finished(directory / "runs" / "gen000" / "ind000", [0.5, 0.9])
+    _progress(directory / "runs" / "gen000" / "ind001", [0.1, 0.2])
+    assessed = {**population, "kind": "assessed",
+                "individuals": [{**ind, "fitness": f} for ind, f in zip(population["individuals"], [0.5, 0.0, 0.0],
+                                                                        strict=True)]}
+    write_json_atomic(directory / "gen000.assessed.json", assessed)
+    text = report(tmp_path)
+    first = population["individuals"][0]
+    assert "GA polyak_gamma FetchPush-v4 ga0: generations 1/2 assessed; trainings 1 done, 0 running, 5 left" in text
+    assert f"best so far: g000-i00 (polyak {first['params']['polyak']}, gamma {first['params']['gamma']})" in text
+    assert "stopped ga/polyak_gamma/FetchPush-v4/ga0/runs/gen000/ind001: epoch 2" in text
+    # 1 stopped at epoch 2 of 5, 1 not started, 3 of generation 1: (3 + 5 + 3 x 5) epochs x 10 s.
+    assert "10 s per epoch measured): 0.1 h of one core" in text
+
+
+def test_the_cli_prints_the_report(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "gaher", "status", str(tmp_path)], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0 and "nothing has run yet" in done.stdout
