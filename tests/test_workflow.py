@@ -326,6 +326,20 @@ def test_tiny_config_end_to_end(tmp_path):
     assert raw.returncode == 0, (raw.stdout + raw.stderr)[-3000:]
     rules = set(_job_stats(raw.stdout + raw.stderr))
     assert rules and not rules & (TRAINING_RULES | {"ga_config", "ga_init", "ga_assess", "ga_breed", "ga_best"})
+    # The HTML report a reviewer opens: every table and figure with its caption, grouped.
+    html = wf / "report.html"
+    built = _snakemake(wf, "--report", str(html), "--configfile", "tests/data/tiny_config.yaml")
+    assert built.returncode == 0, (built.stdout + built.stderr)[-3000:]
+    text = html.read_text(encoding="utf-8")
+    items = ["table_epochs.csv", "table_params.csv", "table_paired.csv", "ga_progress.csv", "ga_best.csv",
+             "param_sets_epochs.png", "tau_sweep_env_steps.png", "ga_progress.png"]
+    if (results / "paper" / "report.pdf").exists():
+        items.append("report.pdf")
+    for item in items:
+        assert f"Adding {item}" in built.stdout + built.stderr, item
+    for caption in ("The epochs table", "paired against the original", "The paper's Table 1, reproduced",
+                    "Each GA run's best individual"):
+        assert caption in text, caption
     # A deleted raw log or intermediate table is seen by the next run (it is part of the default
     # target), which rebuilds it and what follows from it instead of reporting nothing to do.
     (results / "ga" / "all" / "FetchReach-v4" / "ga0" / "runs" / "gen001" / "ind000" / "run.json").unlink()

@@ -26,8 +26,10 @@ rule aggregate_ga:
         assessed=all_ga_assessed,
         best=all_ga_best,
     output:
-        progress=res("tables/ga_progress.csv"),
-        best=res("tables/ga_best.csv"),
+        progress=report(res("tables/ga_progress.csv"), caption="../report/ga_progress_table.rst", category="GA",
+                        labels={"table": "GA progress per generation"}),
+        best=report(res("tables/ga_best.csv"), caption="../report/ga_best.rst", category="GA",
+                    labels={"table": "each GA run's best"}),
     log:
         analysis_log("aggregate_ga"),
     benchmark:
@@ -65,7 +67,8 @@ rule table_params:
         best=res("tables/ga_best.csv"),
         runs=res("tables/runs_compare.csv"),
     output:
-        csv=res("tables/table_params.csv"),
+        csv=report(res("tables/table_params.csv"), caption="../report/table_params.rst", category="GA",
+                   labels={"table": "Table 1 (parameters)"}),
         md=res("tables/table_params.md"),
         tex=res("tables/table_params.tex"),
     log:
@@ -82,7 +85,8 @@ rule table_epochs:
     input:
         res("tables/runs_compare.csv"),
     output:
-        csv=res("tables/table_epochs.csv"),
+        csv=report(res("tables/table_epochs.csv"), caption="../report/table_epochs.rst", category="Comparison",
+                   labels={"table": "epochs to the threshold"}),
         md=res("tables/table_epochs.md"),
         tex=res("tables/table_epochs.tex"),
     params:
@@ -103,7 +107,8 @@ rule table_paired:
     input:
         res("tables/runs_compare.csv"),
     output:
-        csv=res("tables/table_paired.csv"),
+        csv=report(res("tables/table_paired.csv"), caption="../report/table_paired.rst", category="Comparison",
+                   labels={"table": "paired against the original"}),
         md=res("tables/table_paired.md"),
         tex=res("tables/table_paired.tex"),
     params:

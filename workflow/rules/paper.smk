@@ -32,7 +32,8 @@ rule paper_pdf:
         tex=str(REPORT_TEX),
         generated=report_tex_inputs,
     output:
-        res("paper/report.pdf"),
+        report(res("paper/report.pdf"), caption="../report/report_pdf.rst", category="Report",
+               labels={"file": "report.pdf"}),
     params:
         outdir=paper_outdir,
         texinputs=paper_texinputs,

@@ -9,10 +9,11 @@ rule plot_curves:
     output:
         pdf=res("figures/{figure}_epochs.pdf"),
         png=report(res("figures/{figure}_epochs.png"), caption="../report/curves.rst", category="Figures",
-                   labels={"figure": "{figure}", "x axis": "epochs"}),
+                   subcategory="{figure}", labels={"figure": "{figure}", "x axis": "epochs"}),
         steps_pdf=res("figures/{figure}_env_steps.pdf"),
         steps_png=report(res("figures/{figure}_env_steps.png"), caption="../report/curves.rst",
-                         category="Figures", labels={"figure": "{figure}", "x axis": "env steps"}),
+                         category="Figures", subcategory="{figure}",
+                         labels={"figure": "{figure}", "x axis": "env steps"}),
     params:
         command=figure_command,
         scale_note=config["scale_note"],
