@@ -455,3 +455,18 @@ def test_the_paired_table_pairs_each_variant_with_the_original_on_shared_seeds(c
 def test_tex_escape_writes_comparison_signs_that_render_in_the_default_font_encoding():
     # A bare '>' in OT1 text prints as an inverted question mark ('success ¿= 0.85').
     assert formatting.tex_escape("success >= 0.85, < 1") == r"success \textgreater{}= 0.85, \textless{} 1"
+
+
+def test_the_reached_share_figure_steps_up_at_each_seeds_epoch(compare_runs, tmp_path):
+    from gaher.analysis import plots
+
+    runs, _ = logs.load_runs(compare_runs, "compare")
+    fig = plots.plot_reached_share(runs, "hand-made")
+    ax = fig.axes[0]
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    original = lines["original (baselines) (2 seeds)"]
+    # Seed 1 reached at epoch 3, seed 2 never (cap 4): 0, 0, 1/2, 1/2.
+    assert list(original.get_ydata()) == [0.0, 0.0, 0.5, 0.5]
+    assert list(lines["all-ga0 (2 seeds)"].get_ydata()) == [0.5, 1.0, 1.0, 1.0]
+    plots.save_figure(fig, [tmp_path / "reached.png"])
+    assert (tmp_path / "reached.png").stat().st_size > 0

@@ -485,7 +485,7 @@ def default_targets(wildcards):
     targets += [res(f"tables/{name}.{ext}") for name in TABLE_NAMES for ext in TABLE_FORMATS]
     targets += [res(f"figures/{figure}_{axis}.{ext}") for figure in CURVE_FIGURES for axis in FIGURE_AXES
                 for ext in ("pdf", "png")]
-    targets += [res(f"figures/ga_progress.{ext}") for ext in ("pdf", "png")]
+    targets += [res(f"figures/{name}.{ext}") for name in ("ga_progress", "reached_share") for ext in ("pdf", "png")]
     targets.append(res("paper/numbers.tex"))
     if LATEX:
         targets.append(res("paper/report.pdf"))

@@ -47,3 +47,22 @@ rule plot_ga_progress:
     shell:
         "gaher analysis plot-ga-progress --progress {input:q} --scale-note {params.scale_note:q} "
         "--out {output.pdf:q} --out {output.png:q} > {log:q} 2>&1"
+
+
+rule plot_reached:
+    input:
+        res("tables/runs_compare.csv"),
+    output:
+        pdf=res("figures/reached_share.pdf"),
+        png=report(res("figures/reached_share.png"), caption="../report/reached_share.rst", category="Comparison",
+                   labels={"figure": "reached_share", "x axis": "epochs"}),
+    params:
+        scale_note=config["scale_note"],
+    log:
+        analysis_log("figures/reached_share"),
+    benchmark:
+        analysis_bench("figures/reached_share")
+    localrule: True
+    shell:
+        "gaher analysis plot-reached --runs {input:q} --scale-note {params.scale_note:q} "
+        "--out {output.pdf:q} --out {output.png:q} > {log:q} 2>&1"

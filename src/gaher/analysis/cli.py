@@ -98,6 +98,14 @@ def _table_paired(args: argparse.Namespace) -> int:
     return 0
 
 
+def _plot_reached(args: argparse.Namespace) -> int:
+    from gaher.analysis import plots  # matplotlib only for the plot commands
+
+    _check_figure_paths(args.out)
+    plots.save_figure(plots.plot_reached_share(tables.read_table(args.runs), args.scale_note), args.out)
+    return 0
+
+
 def _study_arms(specs: list[str]) -> list[tuple[str, str, Path]]:
     """``--arm LABEL=RESULTS_DIR:EXPERIMENT`` -> (label, experiment, the arm's tables directory)."""
     arms = []
@@ -219,6 +227,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--confidence", type=float, default=0.95, help="coverage asked of the medians' intervals")
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_paired)
+
+    p = sub.add_parser("plot-reached", help="share of each compare variant's seeds that reached the threshold "
+                       "by each epoch, a panel per task")
+    p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
+    p.add_argument("--scale-note", required=True)
+    p.add_argument("--out", required=True, type=Path, action="append", help=".pdf or .png")
+    p.set_defaults(func=_plot_reached)
 
     p = sub.add_parser("table-ga-study", help="a GA study's arms side by side: compute spent, best found, held out")
     p.add_argument("--arm", required=True, action="append",

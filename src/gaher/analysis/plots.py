@@ -19,6 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from gaher.analysis.formatting import count_text, fmt_number
+from gaher.analysis.statistics import reached_share
 from gaher.analysis.tables import METHOD_LABELS
 from gaher.atomic import write_bytes_atomic
 from gaher.layout import ALL_SIX, POLYAK_GAMMA
@@ -288,4 +289,40 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
     coverage = ", ".join(fmt_number(100 * c, 1) for c in sorted(held_out["confidence"].unique()))
     _title(fig, f"GA study: compute spent per arm; held-out test success vs epoch, mean over {seeds} "
            f"trainings per line, {coverage}% bootstrap interval", scale_note)
+    return fig
+
+
+def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
+    """The share of each compare variant's seeds that had reached the threshold by each epoch,
+    one panel per task: a survival view in which a run that never reached it within its cap
+    counts as not reached (a mean over the runs that reached it would leave it out)."""
+    title = "Share of seeds that reached the threshold by each epoch"
+    tasks = sorted(runs["task"].unique())
+    if not tasks:
+        return _empty(title, scale_note)
+    n_cols = min(len(tasks), 3)
+    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols)
+    flat = [ax for row in axes for ax in row]
+    for ax, task in zip(flat, tasks, strict=False):
+        frame = runs[runs["task"] == task]
+        cap = int(frame["max_epochs"].max())
+        variants = sorted(frame["variant"].unique(), key=lambda v: (v != ORIGINAL, v))
+        for i, variant in enumerate(variants):
+            these = frame[frame["variant"] == variant]
+            share = reached_share(these["epochs_to_threshold"].to_numpy(dtype=float, na_value=float("nan")), cap)
+            style = _ORIGINAL_STYLE if variant == ORIGINAL else {"color": f"C{i % 10}"}
+            ax.step(range(1, cap + 1), share, where="post", linewidth=1.6,
+                    label=f"{METHOD_LABELS.get(variant, variant)} ({len(these)} seed{'s' if len(these) != 1 else ''})",
+                    **style)
+        ax.set_title(task, fontsize=10)
+        ax.set_xlabel("epoch")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_ylabel("share of seeds reached")
+        ax.set_ylim(-0.03, 1.03)
+        ax.grid(alpha=0.3)
+        # Below the panel: steps run along the bottom, the top and up the middle, so no corner is free.
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2))
+    for ax in flat[len(tasks):]:
+        ax.set_axis_off()
+    _title(fig, title, scale_note)
     return fig
