@@ -52,3 +52,41 @@ def test_the_ga_and_analysis_commands_run_without_loading_torch(module):
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(SRC.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def test_the_package_has_no_import_cycle():
+    """Every gaher import, module-level or inside a function, forms a graph without cycles
+    (cli -> ga.cli -> cli was one: the train argv codec now lives with TrainConfig)."""
+    modules = {_module_name(p): p for p in SRC.rglob("*.py")}
+
+    def targets(path: Path) -> set[str]:
+        """Imported gaher modules; `from gaher.ga import operators` imports gaher.ga.operators."""
+        found = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                found.update(alias.name for alias in node.names)
+            elif isinstance(node, ast.ImportFrom) and node.module:
+                subs = {f"{node.module}.{alias.name}" for alias in node.names} & set(modules)
+                found |= subs or {node.module}
+        return found
+
+    graph = {name: {n for n in targets(path) if n in modules and n != name} for name, path in modules.items()}
+    state: dict[str, int] = {}
+
+    def visit(node: str, stack: list[str]) -> None:
+        state[node] = 1
+        for nxt in sorted(graph[node]):
+            if state.get(nxt) == 1:
+                raise AssertionError(f"import cycle: {' -> '.join([*stack[stack.index(nxt):], nxt])}")
+            if nxt not in state:
+                visit(nxt, [*stack, nxt])
+        state[node] = 2
+
+    for name in sorted(graph):
+        if name not in state:
+            visit(name, [name])

@@ -139,3 +139,15 @@ class TrainConfig:
         from gaher.tasks import get_task
 
         return self.n_cycles if self.n_cycles is not None else get_task(self.task).n_cycles
+
+
+def train_argv(settings: dict[str, Any]) -> list[str]:
+    """The `gaher train` options for a mapping of TrainConfig fields, the inverse of gaher.cli.parse_train_args
+    (None: the trainer's default, left out; stop False: --no-stop)."""
+    argv: list[str] = []
+    for name, value in settings.items():
+        if name == "stop":
+            argv += [] if value else ["--no-stop"]
+        elif value is not None:
+            argv += [f"--{name.replace('_', '-')}", *(map(str, value) if isinstance(value, list) else [str(value)])]
+    return argv

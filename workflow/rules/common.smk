@@ -22,8 +22,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from gaher.cli import train_argv
-from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig
+from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig, train_argv
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config, planned_trainings
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_TRAINING
 from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from gaher.atomic import dumps_json, write_json_atomic
-from gaher.cli import train_argv
+from gaher.config import train_argv
 from gaher.ga.config import GAConfigError, load_ga_config, training_settings
 from gaher.ga.fitness import cached_stub, check_cached_stub, run_outcome
 from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
