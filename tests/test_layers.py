@@ -15,13 +15,21 @@ TRAINER = ("gaher.trainer", "gaher.ddpg", "gaher.her", "gaher.rollout", "gaher.n
            "gaher.tasks", "torch", "mujoco", "robosuite", "gymnasium")
 
 
+def _is_gaher_module(name: str) -> bool:
+    path = SRC.parent.joinpath(*name.split("."))
+    return path.with_suffix(".py").exists() or (path / "__init__.py").exists()
+
+
 def imports(path: Path) -> set[str]:
+    """Every module ``path`` imports, module-level or inside a function; `from gaher.ga import
+    operators` counts as importing gaher.ga.operators."""
     names = set()
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.Import):
             names.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom) and node.module:
-            names.add(node.module)
+            subs = {f"{node.module}.{a.name}" for a in node.names if _is_gaher_module(f"{node.module}.{a.name}")}
+            names |= subs or {node.module}
     return names
 
 
@@ -63,19 +71,7 @@ def test_the_package_has_no_import_cycle():
     """Every gaher import, module-level or inside a function, forms a graph without cycles
     (cli -> ga.cli -> cli was one: the train argv codec now lives with TrainConfig)."""
     modules = {_module_name(p): p for p in SRC.rglob("*.py")}
-
-    def targets(path: Path) -> set[str]:
-        """Imported gaher modules; `from gaher.ga import operators` imports gaher.ga.operators."""
-        found = set()
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.Import):
-                found.update(alias.name for alias in node.names)
-            elif isinstance(node, ast.ImportFrom) and node.module:
-                subs = {f"{node.module}.{alias.name}" for alias in node.names} & set(modules)
-                found |= subs or {node.module}
-        return found
-
-    graph = {name: {n for n in targets(path) if n in modules and n != name} for name, path in modules.items()}
+    graph = {name: {n for n in imports(path) if n in modules and n != name} for name, path in modules.items()}
     state: dict[str, int] = {}
 
     def visit(node: str, stack: list[str]) -> None:

@@ -231,24 +231,20 @@ def test_the_push_ga_random_search_trains_as_many_as_a_ga_run_from_a_stream_of_i
     assert not ga_bits & {ind["bits"] for ind in random["individuals"]}
 
 
-def test_a_held_out_seed_that_the_ga_or_random_search_trained_on_is_refused(tmp_path):
+@pytest.mark.parametrize(("overlay", "message"), [
+    # The held-out comparison refuses a seed that a GA run or the random search trained on.
+    ("compare: {seeds: [0, 100, 101]}", "compare.seeds and ga.train_seed must be disjoint: seed 0"),
+    # Random search matched to a GA takes that GA's settings, none of its own.
+    ("random_search: {ga: {population_size: 24}}", "random_search.ga must be {} with random_search.match"),
+])
+def test_the_push_ga_config_refuses_what_would_break_its_comparison(tmp_path, overlay, message):
     wf = copy_workflow(tmp_path)
     bad = tmp_path / "bad.yaml"
-    bad.write_text("compare: {seeds: [0, 100, 101]}\n")
+    bad.write_text(overlay + "\n")
     result = _snakemake(wf, "-n", "--cores", "1", "--configfile", "config/push_ga.yaml", str(bad))
     assert result.returncode != 0
     out = result.stdout + result.stderr
-    assert "compare.seeds and ga.train_seed must be disjoint: seed 0" in out, out[-3000:]
-
-
-def test_random_search_matched_to_a_ga_refuses_settings_of_its_own(tmp_path):
-    wf = copy_workflow(tmp_path)
-    bad = tmp_path / "bad.yaml"
-    bad.write_text("random_search: {ga: {population_size: 24}}\n")
-    result = _snakemake(wf, "-n", "--cores", "1", "--configfile", "config/push_ga.yaml", str(bad))
-    assert result.returncode != 0
-    out = result.stdout + result.stderr
-    assert "random_search.ga must be {} with random_search.match" in out, out[-3000:]
+    assert message in out, out[-3000:]
 
 
 # ---------------------------------------------------------------- end to end (trains, minutes)
