@@ -362,7 +362,7 @@ def _save_checkpoint(path: Path, trainer: Trainer, progress: _Progress, record: 
     }, arrays)
 
 
-def _resume(path: Path, trainer: Trainer, record: RunRecord, saved: ckpt.Checkpoint) -> tuple[_Progress, float]:
+def _resume(trainer: Trainer, record: RunRecord, saved: ckpt.Checkpoint) -> tuple[_Progress, float]:
     """Load a matching checkpoint into a fresh trainer and record; returns the progress and elapsed seconds."""
     trainer.load_state(saved.meta["trainer"], saved.arrays)
     progress = _Progress(**saved.meta["progress"])
@@ -426,10 +426,11 @@ def _train(cfg: TrainConfig, out_dir: Path, log, checkpoint: Path | None, checkp
         torch.set_num_threads(cfg.threads)
         trainer = Trainer(cfg)
         if saved is not None:
-            progress, elapsed = _resume(checkpoint, trainer, record, saved)
+            now = record.git_commit
+            progress, elapsed = _resume(trainer, record, saved)
             progress.write(out_dir)
-            commit_note = "" if saved.meta["git_commit"] == git_commit() else (
-                f"; it was written at commit {saved.meta['git_commit']}, this is {git_commit()}")
+            commit_note = "" if record.git_commit == now else (
+                f"; it was written at commit {record.git_commit}, this is {now}")
             log(f"{name} resumed from {checkpoint} after epoch {progress.epoch} of {cfg.epochs}{commit_note}")
         start -= elapsed
         announced = False
