@@ -19,6 +19,8 @@ from gaher.atomic import write_json_atomic
 RUN_JSON = "run.json"
 WEIGHTS_NPZ = "weights.npz"
 """The final networks and normaliser statistics, written by `gaher train --save-weights`."""
+TRAIN_LOCK = ".gaher-train.lock"
+"""The lock a running `gaher train` holds in its run directory (gaher.trainer; gaher.status reads it)."""
 TRAINED_STATUSES = ("ok", "diverged")
 """Statuses of a training that finished: 'ok' (reached the cap or the threshold) or 'diverged'."""
 GA_FORMAT = "gaher.ga/1"

@@ -20,10 +20,7 @@ from typing import Any
 
 from gaher import layout
 from gaher.ga.config import evaluations_in_generation, validate_ga_config
-from gaher.records import RUN_JSON
-
-LOCK_NAME = ".gaher-train.lock"
-"""The lock a running `gaher train` holds in its run directory (gaher.trainer takes it)."""
+from gaher.records import RUN_JSON, TRAIN_LOCK
 
 
 @dataclass
@@ -57,12 +54,13 @@ def _progress(run_dir: Path) -> tuple[int, float | None, float | None]:
 
 def _locked(run_dir: Path) -> bool:
     """Whether a process holds the run directory's training lock right now."""
-    path = run_dir / LOCK_NAME
+    path = run_dir / TRAIN_LOCK
     if not path.exists():
         return False
     with path.open("a") as handle:
         try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            # Shared and released at once; a training starting this instant retries (gaher.trainer).
+            fcntl.flock(handle, fcntl.LOCK_SH | fcntl.LOCK_NB)
         except BlockingIOError:
             return True
         fcntl.flock(handle, fcntl.LOCK_UN)

@@ -37,7 +37,7 @@ from gaher.config import TrainConfig
 from gaher.ddpg import DDPG
 from gaher.her import ReplayBuffer, sample_her_transitions
 from gaher.normalizer import Normalizer
-from gaher.records import RUN_JSON, WEIGHTS_NPZ, RunRecord
+from gaher.records import RUN_JSON, TRAIN_LOCK, WEIGHTS_NPZ, RunRecord
 from gaher.rollout import RolloutWorker
 from gaher.tasks import get_task
 
@@ -304,7 +304,6 @@ def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
 
 RUN_FILES = (RUN_JSON, "progress.csv", "fine_tests.csv", "episode_stats.csv", WEIGHTS_NPZ)
 """Every file a training writes in its run directory; a new run removes them all before it writes."""
-_LOCK_NAME = ".gaher-train.lock"
 
 
 @contextlib.contextmanager
@@ -313,13 +312,19 @@ def _exclusive(out_dir: Path) -> Iterator[None]:
 
     flock is released by the kernel when the process dies, SIGKILL included, so no stale lock is left.
     """
-    path = out_dir / _LOCK_NAME
+    path = out_dir / TRAIN_LOCK
     handle = path.open("a")
-    try:
-        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        handle.close()
-        raise OutputError(f"{out_dir} is being written by another gaher train (it holds {path})") from None
+    # A few tries over a second: `gaher status` probes the lock for an instant, and must not be
+    # mistaken for a second training.
+    for attempt in range(10):
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            break
+        except BlockingIOError:
+            if attempt == 9:
+                handle.close()
+                raise OutputError(f"{out_dir} is being written by another gaher train (it holds {path})") from None
+            time.sleep(0.1)
     try:
         yield
     finally:
