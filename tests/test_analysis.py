@@ -470,3 +470,17 @@ def test_the_reached_share_figure_steps_up_at_each_seeds_epoch(compare_runs, tmp
     assert list(lines["all-ga0 (2 seeds)"].get_ydata()) == [0.5, 1.0, 1.0, 1.0]
     plots.save_figure(fig, [tmp_path / "reached.png"])
     assert (tmp_path / "reached.png").stat().st_size > 0
+
+
+def test_a_curve_of_one_epoch_is_drawn_as_a_marked_point():
+    # Every seed reached the threshold in its first epoch: a line of one point would be invisible.
+    from matplotlib.figure import Figure
+
+    from gaher.analysis import plots
+
+    ax = Figure().subplots()
+    one = pd.DataFrame({"epoch": [1], "env_steps": [4000], "mean": [1.0], "low": [1.0], "high": [1.0]})
+    plots._curve(ax, one, "epochs", "one epoch")
+    plots._curve(ax, pd.concat([one, one.assign(epoch=2, env_steps=8000)]), "epochs", "two epochs")
+    markers = {line.get_label(): line.get_marker() for line in ax.get_lines()}
+    assert markers["one epoch"] == "o" and markers["two epochs"] in (None, "None", "")

@@ -65,7 +65,9 @@ def _empty(title: str, scale_note: str) -> Figure:
 def _curve(ax: Axes, frame: pd.DataFrame, axis: str, label: str, **style: object) -> None:
     frame = frame.sort_values("epoch")
     x = frame[AXES[axis]]
-    (line,) = ax.plot(x, frame["mean"], label=label, linewidth=1.6, **style)
+    # A curve of one epoch (every seed reached the threshold in its first) is a point: mark it.
+    marker = "o" if len(frame) == 1 else None
+    (line,) = ax.plot(x, frame["mean"], label=label, linewidth=1.6, marker=marker, **style)
     ax.fill_between(x, frame["low"], frame["high"], color=line.get_color(), alpha=0.18, linewidth=0)
 
 
