@@ -8,7 +8,7 @@ import json
 import sys
 from pathlib import Path
 
-from gaher.checkpoint import CHECKPOINT_NAME
+from gaher.checkpoint import CHECKPOINT_NAME, CheckpointError
 from gaher.config import SEARCHED_PARAMS, ConfigError, TrainConfig
 from gaher.records import WEIGHTS_NPZ
 
@@ -102,7 +102,6 @@ def train_main(argv: list[str]) -> int:
     except ConfigError as err:
         print(f"gaher train: error: {err}", file=sys.stderr)
         return 2
-    from gaher.checkpoint import CheckpointError
     from gaher.trainer import OutputError, train
 
     def log(message: str) -> None:
