@@ -1,6 +1,7 @@
 """Checkpoint and resume: a killed training continues where it stopped and ends byte for byte as an
 uninterrupted one; a checkpoint of other options is refused, a damaged one never taken."""
 
+import contextlib
 import json
 import os
 import signal
@@ -54,25 +55,27 @@ def _assert_same_run(a: Path, b: Path) -> None:
         assert array.tobytes() == weights_b[name].tobytes(), name
 
 
-def _kill_after_epoch(argv: list[str], run_dir: Path, epoch: int) -> None:
-    """Start a training and SIGKILL it once its checkpoint holds ``epoch`` (before the run ends)."""
+def _kill_after_epoch(argv: list[str], run_dir: Path, epoch: int) -> int:
+    """Start a training, SIGKILL it once its checkpoint holds ``epoch`` or later (before the run
+    ends) and return the checkpoint's epoch (a slow poll may first see a later one)."""
     process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     checkpoint = run_dir / ckpt.CHECKPOINT_NAME
     deadline = time.monotonic() + 120
+    seen = 0
     try:
         while time.monotonic() < deadline and process.poll() is None:
             if checkpoint.exists():
-                try:
-                    if ckpt.load(checkpoint).meta["progress"]["epoch"] >= epoch:
-                        break
-                except ckpt.CheckpointError:  # caught between the temporary file and its rename
-                    pass
+                with contextlib.suppress(ckpt.CheckpointError):  # a reader never sees half a file; belt and braces
+                    seen = ckpt.load(checkpoint).meta["progress"]["epoch"]
+                if seen >= epoch:
+                    break
             time.sleep(0.01)
         assert process.poll() is None, "the training ended before it could be killed"
         os.kill(process.pid, signal.SIGKILL)
     finally:
         process.wait(timeout=30)
     assert process.returncode == -signal.SIGKILL
+    return ckpt.load(checkpoint).meta["progress"]["epoch"]
 
 
 @pytest.mark.parametrize("workers", [1, 2])
@@ -82,13 +85,13 @@ def test_a_training_killed_after_epoch_2_resumes_to_the_uninterrupted_run_byte_f
     done = subprocess.run(_argv(options, whole), capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
 
-    _kill_after_epoch(_argv(options, killed), killed, epoch=2)
-    assert not (killed / RUN_JSON).exists()
+    at = _kill_after_epoch(_argv(options, killed), killed, epoch=2)
+    assert at in (2, 3) and not (killed / RUN_JSON).exists()
     rerun = subprocess.run(_argv(options, killed), capture_output=True, text=True, timeout=300)
     assert rerun.returncode == 0, rerun.stderr
-    assert "resumed from" in rerun.stderr and "after epoch 2 of 4" in rerun.stderr
+    assert "resumed from" in rerun.stderr and f"after epoch {at} of 4" in rerun.stderr
     # Only the remaining epochs were trained.
-    assert "epoch 3/4" in rerun.stderr and "epoch 2/4" not in rerun.stderr
+    assert f"epoch {at + 1}/4" in rerun.stderr and f"epoch {at}/4" not in rerun.stderr
     _assert_same_run(whole, killed)
     # The finished run's checkpoint is gone; none was ever left in the uninterrupted run's directory.
     assert not (killed / ckpt.CHECKPOINT_NAME).exists() and not (whole / ckpt.CHECKPOINT_NAME).exists()
