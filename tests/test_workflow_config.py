@@ -161,7 +161,8 @@ def test_the_two_readme_commands_are_make_targets_and_ci_runs_the_test_one():
     readme = (REPO / "README.md").read_text()
     assert "make run " in readme and "make test " in readme
     for target, command in (("run", "snakemake --cores 2"), ("test", "pytest")):
-        done = subprocess.run(["make", "-n", "-W", "pyproject.toml", target], cwd=REPO, capture_output=True,
+        done = subprocess.run(["make", "--no-print-directory", "-n", "-W", "pyproject.toml", target], cwd=REPO,
+                              capture_output=True,
                               text=True, timeout=60)
         assert done.returncode == 0, done.stderr
         lines = done.stdout.splitlines()
