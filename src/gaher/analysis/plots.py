@@ -54,6 +54,16 @@ def _grid(n_rows: int, n_cols: int) -> tuple[Figure, list[list[Axes]]]:
     return fig, [list(row) for row in axes]
 
 
+def _task_panels(tasks: Sequence[str]) -> tuple[Figure, list[Axes]]:
+    """A grid of up to three columns with one panel per task (in order); spare panels are blank."""
+    n_cols = min(len(tasks), 3)
+    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols)
+    flat = [ax for row in axes for ax in row]
+    for ax in flat[len(tasks):]:
+        ax.set_axis_off()
+    return fig, flat[: len(tasks)]
+
+
 def _empty(title: str, scale_note: str) -> Figure:
     fig, axes = _grid(1, 1)
     axes[0][0].text(0.5, 0.5, "no runs of this kind in this config", ha="center", va="center")
@@ -195,11 +205,9 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure
     tasks = sorted(pooled["task"].unique())
     if not tasks:
         return _empty(title, scale_note)
-    n_cols = min(len(tasks), 3)
-    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols)
-    flat = [ax for row in axes for ax in row]
+    fig, panels = _task_panels(tasks)
     order = [*PARAM_SETS, *(m for m in METHOD_LABELS if m not in PARAM_SETS)]
-    for ax, task in zip(flat, tasks, strict=False):
+    for ax, task in zip(panels, tasks, strict=True):
         frame = pooled[pooled["task"] == task]
         methods = sorted(frame["method"].unique(), key=lambda m: order.index(m) if m in order else len(order))
         for i, method in enumerate(methods):
@@ -214,8 +222,6 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure
                 ax.plot(later[AXES[axis]], later["mean"], color=style["color"], linestyle=":", linewidth=1.2,
                         alpha=0.8)
         _style_axes(ax, axis, task, _threshold(summary))
-    for ax in flat[len(tasks):]:
-        ax.set_axis_off()
     _curves_title(fig, summary, title, scale_note, axis, "parameter set (dotted: after the first seed stopped)")
     return fig
 
@@ -302,10 +308,8 @@ def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
     tasks = sorted(runs["task"].unique())
     if not tasks:
         return _empty(title, scale_note)
-    n_cols = min(len(tasks), 3)
-    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols)
-    flat = [ax for row in axes for ax in row]
-    for ax, task in zip(flat, tasks, strict=False):
+    fig, panels = _task_panels(tasks)
+    for ax, task in zip(panels, tasks, strict=True):
         frame = runs[runs["task"] == task]
         cap = int(frame["max_epochs"].max())
         variants = sorted(frame["variant"].unique(), key=lambda v: (v != ORIGINAL, v))
@@ -324,7 +328,5 @@ def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
         ax.grid(alpha=0.3)
         # Below the panel: steps run along the bottom, the top and up the middle, so no corner is free.
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2))
-    for ax in flat[len(tasks):]:
-        ax.set_axis_off()
     _title(fig, title, scale_note)
     return fig
