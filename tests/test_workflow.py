@@ -23,7 +23,7 @@ from data.workflow_copy import REPO, TINY, copy_workflow
 
 BIN = Path(sys.executable).parent
 SNAKEMAKE = str(BIN / "snakemake") if (BIN / "snakemake").exists() else (shutil.which("snakemake") or "snakemake")
-TRAINING_RULES = {"ga_evaluate", "tau_sweep_train", "compare_train_param_set", "compare_train_ga"}
+TRAINING_RULES = {"ga_evaluate", "ga_evaluate_seed", "tau_sweep_train", "compare_train_param_set", "compare_train_ga"}
 
 
 def _env() -> dict[str, str]:
@@ -347,6 +347,35 @@ def test_tiny_config_end_to_end(tmp_path):
     assert planned.get("ga_evaluate", 0) >= 1 and planned.get("compare_train_param_set") == 1, planned
     assert planned.get("aggregate_runs", 0) >= 1 and planned.get("table_epochs") == 1, planned
     print(f"tiny workflow: {elapsed:.0f} s")
+
+
+def test_tpe_and_train_seeds_run_through_the_workflow(tmp_path):
+    """tiny_search_schemes.yaml: TPE's generations and the two-seed GA's per-seed trainings, as
+    Snakemake schedules them, give what the GA steps promise (each seed trained with its own
+    seed, the earlier seed first; TPE's candidates bred from the assessed file)."""
+    wf = copy_workflow(tmp_path)
+    base = wf / "results/tiny/ga"
+    targets = [f"results/tiny/ga/{e}/FetchReach-v4/ga0/best.json" for e in ("polyak_gamma", "all")]
+    args = ("--configfile", "tests/data/tiny_config.yaml", "tests/data/tiny_search_schemes.yaml")
+    dry = _snakemake(wf, *targets, "-n", "--cores", "2", *args)
+    assert dry.returncode == 0, (dry.stdout + dry.stderr)[-3000:]
+    assert _job_stats(dry.stdout)["ga_evaluate_seed"] == 2 * (3 + 3) and _job_stats(dry.stdout)["ga_evaluate"] == 3 + 3
+    result = _snakemake(wf, *targets, "--cores", "2", *args)
+    assert result.returncode == 0, (result.stdout + result.stderr)[-5000:]
+    tpe = json.loads((base / "polyak_gamma/FetchReach-v4/ga0/gen001.json").read_text())
+    assert tpe["config"]["scheme"] == "tpe" and {i["origin"] for i in tpe["individuals"]} == {"tpe"}
+    for generation in (0, 1):
+        assessed = json.loads((base / f"all/FetchReach-v4/ga0/gen{generation:03d}.assessed.json").read_text())
+        for ind in assessed["individuals"]:
+            assert ind["key"].endswith("|seeds=2,3")
+            if ind["evaluation"] != "train":
+                continue
+            assert [s["seed"] for s in ind["seeds"]] == [2, 3]
+            for entry in (e for e in ind["seeds"] if e["status"] != "raced"):
+                record = json.loads((wf / entry["run"] / "run.json").read_text())
+                assert record["config"]["seed"] == entry["seed"]
+    best = json.loads((base / "all/FetchReach-v4/ga0/best.json").read_text())
+    assert "mean_epochs" in best and best["trainings"] >= 3 * 2
 
 
 # ---------------------------------------------------------------- interruption

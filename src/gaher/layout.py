@@ -32,6 +32,8 @@ RUN_FAMILIES: tuple[str, ...] = (TAU_SWEEP, COMPARE)
 GA_RUN = "ga/{experiment}/{task}/ga{ga_seed}"
 GA_TRAINING = "runs/gen{gen}/ind{ind}"
 """An individual's training directory, relative to its GA run directory."""
+GA_SEED_TRAINING = "runs/gen{gen}/ind{ind}/seed{seed}"
+"""With the GA's train_seeds: an individual's training on one of them."""
 TAU_SWEEP_RUN = "runs/tau_sweep/{task}/polyak{polyak}/seed{seed}"
 COMPARE_RUN = "runs/compare/{task}/{variant}/seed{seed}"
 COMPARE_SET_RUN = "runs/compare/{task}/{param_set}/seed{seed}"
@@ -51,6 +53,18 @@ def ga_variant(experiment: str, ga_seed: int) -> str:
 def ga_training_dir(generation: int, index: int) -> str:
     """GA_TRAINING with the generation and index as the workflow writes them (three digits)."""
     return GA_TRAINING.format(gen=f"{generation:03d}", ind=f"{index:03d}")
+
+
+def ga_seed_training_dir(generation: int, index: int, seed: int) -> str:
+    """GA_SEED_TRAINING as the workflow writes it."""
+    return GA_SEED_TRAINING.format(gen=f"{generation:03d}", ind=f"{index:03d}", seed=seed)
+
+
+def ga_individual_dirs(generation: int, index: int, seeds: list[int] | None) -> list[str]:
+    """An individual's training directories: one (``seeds`` None), or one per train_seed."""
+    if seeds is None:
+        return [ga_training_dir(generation, index)]
+    return [ga_seed_training_dir(generation, index, seed) for seed in seeds]
 
 
 def polyak_dir(polyak: float) -> str:

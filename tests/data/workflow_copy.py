@@ -11,6 +11,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 TINY = REPO / "tests" / "data" / "tiny_config.yaml"
+TINY_SEARCH_SCHEMES = REPO / "tests" / "data" / "tiny_search_schemes.yaml"
 
 
 def copy_workflow(dst: Path) -> Path:
@@ -20,5 +21,6 @@ def copy_workflow(dst: Path) -> Path:
     for name in ("profiles", "workflow", "config", "paper"):
         shutil.copytree(REPO / name, dst / name, ignore=ignore)
     (dst / "tests" / "data").mkdir(parents=True)
-    shutil.copy(TINY, dst / "tests" / "data" / TINY.name)
+    for path in (TINY, TINY_SEARCH_SCHEMES):
+        shutil.copy(path, dst / "tests" / "data" / path.name)
     return dst

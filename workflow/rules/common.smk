@@ -24,9 +24,10 @@ from pathlib import Path
 
 from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig, train_argv
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config, planned_trainings
-from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_TRAINING
+from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_SEED_TRAINING
 from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS
-from gaher.layout import RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN, ga_training_dir, ga_variant, polyak_dir
+from gaher.layout import GA_TRAINING, RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN
+from gaher.layout import ga_individual_dirs, ga_seed_training_dir, ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
 from gaher.records import RecordError, check_run_files
 from gaher.tasks import TASKS
@@ -128,7 +129,8 @@ def _matched_random_search(task, ga_seed):
 
 def _train_seed_field(experiment):
     block = GA_EXPERIMENTS[experiment]
-    return f"{block}.ga.train_seed" if "train_seed" in _ga_block(experiment)["ga"] else "ga.train_seed"
+    name = "train_seeds" if "train_seeds" in {**config["ga"], **_ga_block(experiment)["ga"]} else "train_seed"
+    return f"{block}.ga.{name}" if name in _ga_block(experiment)["ga"] else f"ga.{name}"
 
 
 for _i, _task in enumerate(config["tau_sweep"]["tasks"]):
@@ -154,6 +156,7 @@ for _p in config["tau_sweep"]["polyaks"]:
 GA_RUNS = {}
 GA_CONFIGS = {}
 GA_EVALUATIONS = {}
+GA_TRAIN_SEEDS = {}  # GA run -> its train_seeds, or None (one training per individual)
 for _experiment, _block in GA_EXPERIMENTS.items():
     _seen = set()
     for _i, _run in enumerate(config[_block]["runs"]):
@@ -181,17 +184,20 @@ for _experiment, _block in GA_EXPERIMENTS.items():
         GA_EVALUATIONS[(_experiment, _task, _seed)] = [
             evaluations_in_generation(_full, g) for g in range(_full["generations"])
         ]
+        GA_TRAIN_SEEDS[(_experiment, _task, _seed)] = _full.get("train_seeds")
 
 if config["compare"]["enabled"]:
     for _experiment in GA_RUNS:
-        _train_seed = _ga_run_config(_experiment, "FetchReach-v4", 0).get("train_seed", 0)
+        _ga_seeds_cfg = _ga_run_config(_experiment, "FetchReach-v4", 0)
+        _train_seeds = _ga_seeds_cfg.get("train_seeds") or [_ga_seeds_cfg.get("train_seed", 0)]
         _seed_fields = [("compare.seeds", config["compare"]["seeds"])] + [
             (f"compare.per_task.{t}.seeds", o["seeds"]) for t, o in config["compare"]["per_task"].items() if "seeds" in o]
         for _field, _seeds in _seed_fields:
-            if _train_seed in _seeds:
-                raise WorkflowConfigError(
-                    f"config {_field} and {_train_seed_field(_experiment)} must be disjoint: seed {_train_seed} "
-                    "is in both (the comparison must train on seeds the GA never trained on)")
+            for _train_seed in _train_seeds:
+                if _train_seed in _seeds:
+                    raise WorkflowConfigError(
+                        f"config {_field} and {_train_seed_field(_experiment)} must be disjoint: seed {_train_seed} "
+                        "is in both (the comparison must train on seeds the GA never trained on)")
 
 
 # ---------------------------------------------------------------- helpers for rules and analysis
@@ -258,10 +264,12 @@ def ga_best_file(experiment, task, ga_seed):
 
 
 def ga_run_dirs(experiment, task, ga_seed, generation):
-    """The run directory of every individual of one generation, in index order."""
-    count = GA_EVALUATIONS[_ga_key(experiment, task, ga_seed)][int(generation)]
+    """The run directory of every individual of one generation, in index order (with train_seeds,
+    each individual's seeds in turn)."""
+    key = _ga_key(experiment, task, ga_seed)
     base = ga_dir(experiment, task, ga_seed)
-    return [f"{base}/{ga_training_dir(int(generation), i)}" for i in range(count)]
+    return [f"{base}/{d}" for i in range(GA_EVALUATIONS[key][int(generation)])
+            for d in ga_individual_dirs(int(generation), i, GA_TRAIN_SEEDS[key])]
 
 
 def compare_tasks():
@@ -318,6 +326,30 @@ def ga_config_params(wildcards):
 
 def ga_evaluate_index(wildcards):
     return int(wildcards.ind)
+
+
+def _seed_position(wildcards):
+    seeds = GA_TRAIN_SEEDS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]
+    if seeds is None or int(wildcards.seed) not in seeds:
+        raise WorkflowConfigError(f"GA run {wildcards.experiment} {wildcards.task} ga{wildcards.ga_seed} has no "
+                                  f"train_seed {wildcards.seed}")
+    return seeds.index(int(wildcards.seed))
+
+
+def ga_seed_index(wildcards):
+    return _seed_position(wildcards)
+
+
+def ga_earlier_seed_dirs(wildcards):
+    """The individual's trainings on the train_seeds before this one, which racing reads."""
+    seeds = GA_TRAIN_SEEDS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]
+    base = ga_dir(wildcards.experiment, wildcards.task, wildcards.ga_seed)
+    return [f"{base}/{ga_seed_training_dir(int(wildcards.gen), int(wildcards.ind), s)}"
+            for s in seeds[:_seed_position(wildcards)]]
+
+
+def ga_earlier_seed_runs(wildcards):
+    return [f"{d}/run.json" for d in ga_earlier_seed_dirs(wildcards)]
 
 
 def ga_generation_runs(wildcards):

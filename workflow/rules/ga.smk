@@ -67,6 +67,35 @@ rule ga_evaluate:
         "--out {params.run_dir:q} > {log:q} 2>&1"
 
 
+rule ga_evaluate_seed:
+    # With the GA's train_seeds: one training per individual and seed, after the individual's earlier
+    # seeds, whose results may race this one off (a stub run.json, no training).
+    input:
+        population=res(GA_RUN, "gen{gen}.json"),
+        earlier=ga_earlier_seed_runs,
+    output:
+        res(GA_RUN, GA_SEED_TRAINING, "run.json"),
+    params:
+        run_dir=run_dir,
+        checkpoint=checkpoint_of,
+        index=ga_evaluate_index,
+        seed_index=ga_seed_index,
+        earlier=ga_earlier_seed_dirs,
+    log:
+        log_of(GA_RUN, GA_SEED_TRAINING),
+    benchmark:
+        bench_of(GA_RUN, GA_SEED_TRAINING)
+    threads: ga_train_threads
+    resources:
+        runtime=train_runtime,
+        mem_mb=train_mem_mb,
+    shell:
+        "rm -rf {params.run_dir:q} && "
+        "gaher ga evaluate --population {input.population:q} --index {params.index} "
+        "--seed-index {params.seed_index} --previous {params.earlier:q} --checkpoint {params.checkpoint:q} "
+        "--out {params.run_dir:q} > {log:q} 2>&1"
+
+
 rule ga_assess:
     input:
         population=res(GA_RUN, "gen{gen}.json"),

@@ -40,9 +40,11 @@ $defs:
     type: object
     additionalProperties: false
     properties:
-      scheme: {type: string, enum: [generational, steady_state], description: "generational (the paper's Alg. 1) or steady_state (the original code); random_search uses scheme random itself"}
+      scheme: {type: string, enum: [generational, steady_state, tpe], description: "generational (the paper's Alg. 1), steady_state (the original code) or tpe (Optuna's TPE, elitism 0); random_search uses scheme random itself"}
       race_factor: {type: [number, "null"], minimum: 1, description: "racing (ours, off when left out or null): generation g's trainings capped at min(train.epochs, ceil(race_factor x E)), E the fewest epochs to the threshold so far"}
-      fitness: {type: string, enum: [epochs, env_steps], description: "epochs: the paper's 1 / epochs to the threshold (when left out); env_steps: 1 / env steps to it, from finer tests (needs fine_test_cycles)"}
+      fitness: {type: string, enum: [epochs, env_steps, mean_epochs], description: "epochs: the paper's 1 / epochs to the threshold (when left out); env_steps: 1 / env steps to it, from finer tests (needs fine_test_cycles); mean_epochs: 1 / mean epochs over train_seeds, never reached = cap + 1"}
+      train_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true, description: "k training seeds per candidate (needs fitness mean_epochs; racing across them); must be disjoint from compare.seeds"}
+      rng_stream: {type: integer, minimum: 1, description: "the GA's draws from default_rng([seed, generation, rng_stream]), a stream of its own (docs/ga.md, Random streams)"}
       fine_test_cycles: {type: integer, minimum: 1, description: "with fitness env_steps: test every this many cycles"}
       population_size: {type: integer, minimum: 2, description: "individuals per generation (steady_state: of generation 0)"}
       generations: {type: integer, minimum: 1, maximum: 999, description: "generations, numbered 0 .. generations-1"}

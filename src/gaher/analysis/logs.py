@@ -160,21 +160,25 @@ def _read_assessed(path: Path) -> dict[str, Any]:
 
 
 def _env_steps_trained(ga_dir: Path, data: dict[str, Any]) -> int:
-    """Env steps the generation's trainings ran, each its progress.csv's last row. Cache hits and
-    synthetic fitness train nothing; a run that diverged before its first epoch ended has no rows
+    """Env steps the generation's trainings ran, each its progress.csv's last row. Cache hits,
+    raced-off seeds and synthetic fitness train nothing; a run that diverged before its first epoch ended has no rows
     (its partial epoch is not counted)."""
     total = 0
+    seeds = data["config"].get("train_seeds")
     for ind in data["individuals"]:
         if ind["evaluation"] != "train" or ind["status"] == "synthetic":
             continue
-        progress = ga_dir / layout.ga_training_dir(data["generation"], ind["index"]) / "progress.csv"
-        if ind["status"] == "diverged" and not progress.exists():
-            continue
-        try:
-            steps = pd.read_csv(progress, usecols=["env_steps"])["env_steps"]
-        except (OSError, ValueError) as err:
-            raise LogError(f"cannot read the env steps of {progress}: {err}") from None
-        total += int(steps.iloc[-1]) if len(steps) else 0
+        statuses = [s["status"] for s in ind["seeds"]] if seeds is not None else [ind["status"]]
+        for status, run_dir in zip(statuses, layout.ga_individual_dirs(data["generation"], ind["index"], seeds),
+                                   strict=True):
+            progress = ga_dir / run_dir / "progress.csv"
+            if status == "raced" or (status == "diverged" and not progress.exists()):
+                continue
+            try:
+                steps = pd.read_csv(progress, usecols=["env_steps"])["env_steps"]
+            except (OSError, ValueError) as err:
+                raise LogError(f"cannot read the env steps of {progress}: {err}") from None
+            total += int(steps.iloc[-1]) if len(steps) else 0
     return total
 
 
@@ -187,7 +191,7 @@ def _ga_progress_rows(experiment: str, task: str, ga_seed: int, ga_dir: Path,
         best_so_far = max(best_so_far, float(fitness.max()))
         rows.append({
             "experiment": experiment, "task": task, "ga_seed": ga_seed, "generation": data["generation"],
-            "individuals": int(fitness.size), "trained": data["summary"]["trained"],
+            "individuals": int(fitness.size), "trained": data["summary"].get("trainings", data["summary"]["trained"]),
             "cached": data["summary"]["cached"], "env_steps_trained": _env_steps_trained(ga_dir, data),
             "best_fitness": float(fitness.max()),
             "mean_fitness": float(fitness.mean()), "population_mean_fitness": float(members.mean()),

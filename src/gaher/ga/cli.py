@@ -14,8 +14,18 @@ from typing import Any
 
 from gaher.atomic import dumps_json, write_json_atomic
 from gaher.config import train_argv
-from gaher.ga.config import GAConfigError, load_ga_config, training_settings
-from gaher.ga.fitness import cached_stub, check_cached_stub, run_outcome
+from gaher.ga.config import GAConfigError, load_ga_config, seeds_per_candidate, train_seeds, training_settings
+from gaher.ga.fitness import (
+    best_so_far,
+    cached_stub,
+    check_cached_stub,
+    counted_epochs,
+    raced_off,
+    raced_stub,
+    read_run_json,
+    run_outcome,
+    seed_outcomes,
+)
 from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
 from gaher.ga.synthetic import SYNTHETIC_FITNESS, run_synthetic
 from gaher.records import RecordError, read_json_object
@@ -41,12 +51,15 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise GAError(f"--index {args.index} is outside 0..{len(individuals) - 1} of {args.population}")
     ind = individuals[args.index]
     out = Path(args.out)
+    config = population["config"]
+    seed = _seed_of(args, config)
     if ind["evaluation"] == "cache":
         write_json_atomic(out / "run.json", cached_stub(ind))
         print(f"{ind['id']}: cached from {ind['cached_from']}, no training")
         return 0
-    config = population["config"]
-    settings = training_settings(config, population, ind["params"])
+    if seed is not None and _race_off(args, population, ind, seed, out):
+        return 0
+    settings = training_settings(config, population, ind["params"], seed)
     # The training runs through the trainer's own entry point, so the GA never imports torch or MuJoCo.
     command = [sys.executable, "-m", "gaher", "train", *train_argv(settings), "--out", str(out)]
     if args.checkpoint is not None:
@@ -63,20 +76,64 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _seed_of(args: argparse.Namespace, config: dict[str, Any]) -> int | None:
+    """The training seed of this evaluation: train_seeds[--seed-index], or None for a single-seed run."""
+    k = seeds_per_candidate(config)
+    if k is None:
+        if args.seed_index is not None or args.previous:
+            raise GAError("--seed-index and --previous apply to a GA run with train_seeds only")
+        return None
+    if args.seed_index is None or not 0 <= args.seed_index < k:
+        raise GAError(f"--seed-index {args.seed_index} must be in 0..{k - 1}: this GA run trains each "
+                      f"candidate on train_seeds {train_seeds(config)}")
+    if len(args.previous) != args.seed_index:
+        raise GAError(f"--previous names {len(args.previous)} run directories; seed index {args.seed_index} "
+                      f"needs the {args.seed_index} of the seeds before it, in order")
+    return train_seeds(config)[args.seed_index]
+
+
+def _race_off(args: argparse.Namespace, population: dict[str, Any], ind: dict[str, Any], seed: int,
+              out: Path) -> bool:
+    """Write the raced stub, and say so, when the earlier seeds show the candidate cannot beat the best."""
+    config = population["config"]
+    k, best = len(train_seeds(config)), best_so_far(population["cache"])
+    counted, raced = [], False
+    for run_dir in args.previous:
+        record = read_run_json(run_dir, ind["id"])
+        if record.get("status") == "raced":
+            raced = True
+        else:
+            counted.append(counted_epochs(record, config["train"]["epochs"]))
+    if not (raced or raced_off(counted, k, best)):
+        return False
+    stub = raced_stub(ind, seed, counted, k, best)
+    write_json_atomic(out / "run.json", stub)
+    print(f"{ind['id']} seed {seed}: raced off (at most {stub['fitness_bound']:.4g} <= best {best:.4g}), no training")
+    return True
+
+
 def _assess(args: argparse.Namespace) -> int:
     population = _read_ga_file(args.population, "population")
     individuals = population["individuals"]
-    if len(args.runs) != len(individuals):
+    config = population["config"]
+    k = seeds_per_candidate(config) or 1
+    if len(args.runs) != k * len(individuals):
+        per = "one per individual" if k == 1 else f"{k} per individual (one per train_seed), individual by individual"
         raise GAError(f"{len(args.runs)} run directories given for the {len(individuals)} individuals "
-                      f"of {args.population}; give one per individual, in order")
+                      f"of {args.population}; give {per}, in order")
     outcomes = []
-    for ind, run_dir in zip(individuals, args.runs, strict=True):
-        if ind["evaluation"] == "train":
-            expected = training_settings(population["config"], population, ind["params"])
-            outcomes.append(run_outcome(run_dir, ind, population["config"], expected))
-        else:
-            check_cached_stub(run_dir, ind)
+    for i, ind in enumerate(individuals):
+        run_dirs = args.runs[i * k:(i + 1) * k]
+        if ind["evaluation"] != "train":
+            for run_dir in run_dirs:
+                check_cached_stub(run_dir, ind)
             outcomes.append(None)
+        elif seeds_per_candidate(config) is None:
+            expected = training_settings(config, population, ind["params"])
+            outcomes.append(run_outcome(run_dirs[0], ind, config, expected))
+        else:
+            settings = [training_settings(config, population, ind["params"], s) for s in train_seeds(config)]
+            outcomes.append(seed_outcomes(run_dirs, ind, population, settings))
     write_json_atomic(args.out, assess(population, outcomes))
     return 0
 
@@ -114,11 +171,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--index", required=True, type=int, help="individual index, from 0")
     p.add_argument("--out", required=True, help="run directory to write")
     p.add_argument("--checkpoint", help="the training's checkpoint file (gaher train --checkpoint; default: in --out)")
+    p.add_argument("--seed-index", type=int, help="with train_seeds: which of them, from 0")
+    p.add_argument("--previous", nargs="*", default=[],
+                   help="with train_seeds: the run directories of this individual's earlier seeds, in order")
     p.set_defaults(func=_evaluate)
 
     p = sub.add_parser("assess", help="read the runs of a generation and fill in fitness")
     p.add_argument("--population", required=True, help="genNNN.json")
-    p.add_argument("--runs", required=True, nargs="+", help="one run directory per individual, in order")
+    p.add_argument("--runs", required=True, nargs="+",
+                   help="one run directory per individual, in order (with train_seeds, one per seed of each)")
     p.add_argument("--out", required=True, help="genNNN.assessed.json to write")
     p.set_defaults(func=_assess)
 

@@ -18,11 +18,13 @@ import yaml
 from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS
 from gaher.published import PAPER_TABLE1
 
-SCHEMES: tuple[str, ...] = ("generational", "steady_state", "random")
+SCHEMES: tuple[str, ...] = ("generational", "steady_state", "random", "tpe")
 """generational: the paper's Alg. 1; steady_state: the original code; random: random search, every
-generation a fresh random population (no selection), the control a GA must beat."""
-FITNESS: tuple[str, ...] = ("epochs", "env_steps")
-"""epochs: the paper's 1 / epochs to the threshold; env_steps: 1 / env steps to it, from finer tests."""
+generation a fresh random population (no selection), the control a GA must beat; tpe: Optuna's
+tree-structured Parzen estimator, asked for a generation's candidates at once (gaher.ga.tpe)."""
+FITNESS: tuple[str, ...] = ("epochs", "env_steps", "mean_epochs")
+"""epochs: the paper's 1 / epochs to the threshold; env_steps: 1 / env steps to it, from finer tests;
+mean_epochs: 1 / the mean epochs over ``train_seeds``, a never-reached run counted at cap + 1."""
 DECODINGS: tuple[str, ...] = ("paper", "original")
 NEVER_REACHED: tuple[str, ...] = ("zero", "one_over_max")
 
@@ -61,6 +63,9 @@ OPTIONS: dict[str, Any] = {
     # default_rng([seed, g]), a stream that shares no draw with a GA of the same seed (random search
     # matched to a GA uses k = 1; docs/ga.md, "Random streams").
     "rng_stream": None,
+    # A list of k training seeds: every candidate trains on each (fitness: mean_epochs), and its later
+    # seeds are raced off once the earlier ones show it cannot beat the best so far (docs/ga.md).
+    "train_seeds": None,
 }
 """Options beyond the paper. Each is off unless given, and a config that leaves them out validates to
 exactly the fields of DEFAULTS (so the GA files of earlier runs stay byte-identical)."""
@@ -175,12 +180,30 @@ def _options(cfg: dict[str, Any]) -> None:
         raise GAConfigError(f"rng_stream = {stream!r} must be an integer >= 1 (or null: the GA's own stream)")
     if "fitness" in cfg:
         _choice_field(cfg, "fitness", FITNESS)
+    _train_seeds(cfg)
     cycles = cfg.get("fine_test_cycles")
     if cfg.get("fitness", "epochs") == "env_steps":
         if not _is_int(cycles) or cycles < 1:
             raise GAConfigError(f"fine_test_cycles = {cycles!r} must be an integer >= 1 when fitness is env_steps")
     elif cycles is not None:
         raise GAConfigError("fine_test_cycles applies to fitness: env_steps only")
+
+
+def _train_seeds(cfg: dict[str, Any]) -> None:
+    seeds = cfg.get("train_seeds")
+    if seeds is None:
+        if cfg.get("fitness") == "mean_epochs":
+            raise GAConfigError("fitness: mean_epochs needs train_seeds, the seeds each candidate trains on")
+        return
+    if (not isinstance(seeds, list) or not seeds or not all(_is_int(s) and s >= 0 for s in seeds)
+            or len(set(seeds)) != len(seeds)):
+        raise GAConfigError(f"train_seeds = {seeds!r} must be a non-empty list of distinct integers >= 0")
+    if cfg.get("fitness") != "mean_epochs":
+        raise GAConfigError(f"train_seeds needs fitness: mean_epochs, not {cfg.get('fitness', 'epochs')!r}")
+    if cfg["train_seed"] != DEFAULTS["train_seed"]:
+        raise GAConfigError("train_seed and train_seeds: give one (train_seeds lists every training seed)")
+    if not _is_int(cfg["train"].get("epochs")):
+        raise GAConfigError("train_seeds needs train.epochs: a never-reached run counts at that cap + 1")
 
 
 def race_factor(cfg: dict[str, Any]) -> float | None:
@@ -191,10 +214,24 @@ def fitness_kind(cfg: dict[str, Any]) -> str:
     return cfg.get("fitness", "epochs")
 
 
-def training_settings(cfg: dict[str, Any], generation_file: dict[str, Any], params: dict[str, float]) -> dict[str, Any]:
+def train_seeds(cfg: dict[str, Any]) -> list[int]:
+    """The seeds every candidate trains on: ``train_seeds``, or the one ``train_seed``."""
+    seeds = cfg.get("train_seeds")
+    return list(seeds) if seeds is not None else [cfg["train_seed"]]
+
+
+def seeds_per_candidate(cfg: dict[str, Any]) -> int | None:
+    """k with ``train_seeds`` (one training directory per seed), None for the single-seed layout."""
+    seeds = cfg.get("train_seeds")
+    return None if seeds is None else len(seeds)
+
+
+def training_settings(cfg: dict[str, Any], generation_file: dict[str, Any], params: dict[str, float],
+                      seed: int | None = None) -> dict[str, Any]:
     """The training options of one individual of a generation file: the run's ``train`` block, the
-    individual's six parameters, the training seed, the generation's racing cap and the finer tests."""
-    settings = {**cfg["train"], **params, "seed": cfg["train_seed"]}
+    individual's six parameters, the training seed (``seed``, one of ``train_seeds``, or
+    ``train_seed``), the generation's racing cap and the finer tests."""
+    settings = {**cfg["train"], **params, "seed": cfg["train_seed"] if seed is None else seed}
     if "epoch_cap" in generation_file:
         settings["epochs"] = generation_file["epoch_cap"]
     if fitness_kind(cfg) == "env_steps":
@@ -302,9 +339,11 @@ def evaluations_in_generation(config: dict[str, Any], generation: int) -> int:
 def planned_trainings(config: dict[str, Any]) -> int:
     """The trainings a GA run plans: every evaluation but the elites, which the fitness cache serves.
 
-    A child identical to an earlier genome is a cache hit too, so a run may train fewer; this is the
-    budget a control (random search) is matched to.
+    A child identical to an earlier genome is a cache hit too, and racing across ``train_seeds`` skips
+    seeds, so a run may train fewer; this is the budget a control (random search) is matched to, one
+    training per seed.
     """
     cfg = validate_ga_config(config)
     elites = cfg["elitism"] if cfg["scheme"] == "generational" else 0
-    return sum(evaluations_in_generation(cfg, g) - (elites if g > 0 else 0) for g in range(cfg["generations"]))
+    candidates = sum(evaluations_in_generation(cfg, g) - (elites if g > 0 else 0) for g in range(cfg["generations"]))
+    return candidates * len(train_seeds(cfg))

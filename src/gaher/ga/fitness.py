@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from gaher.ga.config import fitness_kind
+from gaher.ga.config import fitness_kind, train_seeds
 from gaher.ga.population import GAError, Outcome
 from gaher.records import RUN_JSON, RecordError, read_json_object
 
@@ -95,10 +95,11 @@ def run_outcome(run_dir: str | os.PathLike[str], individual: dict[str, Any], con
         if not _same(got, value):
             raise GAError(f"{where}: the run was trained with {name} = {got!r}, "
                           f"but individual {ident} has {name} = {value!r}")
+    # With train_seeds (mean_epochs) one seed's fitness is only informative: seed_outcomes scores the candidate.
+    kind = "env_steps" if fitness_kind(config) == "env_steps" else "epochs"
     return {
         "status": status,
-        "fitness": fitness_of_run(record, config["never_reached"], where, fitness_kind(config),
-                                  config["train"].get("epochs")),
+        "fitness": fitness_of_run(record, config["never_reached"], where, kind, config["train"].get("epochs")),
         "epochs_to_threshold": record.get("epochs_to_threshold"),
         "env_steps_to_threshold": record.get("env_steps_to_threshold"),
         "run": str(run_dir),
@@ -119,3 +120,79 @@ def check_cached_stub(run_dir: str | os.PathLike[str], individual: dict[str, Any
     if record != cached_stub(individual):
         raise GAError(f"run {run_dir}: expected the cache stub {cached_stub(individual)}, found "
                       f"status {record.get('status')!r} for {record.get('individual')!r}")
+
+
+# ---------------------------------------------------------------- train_seeds: k seeds per candidate
+
+
+def counted_epochs(record: dict[str, Any] | Outcome, cap: int) -> int:
+    """What one seed's training counts in the mean: its epochs to the threshold, or ``cap + 1`` when
+    it never reached it or diverged (a lower bound on its true epochs, so a never-learner is worse
+    than any learner and its cost is not hidden)."""
+    value = record.get("epochs_to_threshold") if record.get("status") == "ok" else None
+    return value if _is_count(value) else cap + 1
+
+
+def fitness_bound(counted: list[int], k: int) -> float:
+    """The most a candidate can still score with ``counted`` epochs on its first seeds: 1 / the mean
+    with each remaining seed at 1 epoch (its exact fitness once all k have trained)."""
+    return k / (sum(counted) + (k - len(counted)))
+
+
+def best_so_far(cache: dict[str, Any]) -> float | None:
+    """The best fitness the generation's seeds race against: the cache's (every earlier generation)."""
+    return max((entry["fitness"] for entry in cache.values()), default=None)
+
+
+def raced_off(counted: list[int], k: int, best: float | None) -> bool:
+    """Racing across seeds: skip the next seed once even its best case cannot beat ``best``.
+
+    A raced candidate scores :func:`fitness_bound`, at most ``best``, and ties go to the earlier
+    candidate, so racing never changes which candidate is a run's best; it only stops paying for
+    the seeds of candidates that cannot be."""
+    return best is not None and len(counted) < k and fitness_bound(counted, k) <= best
+
+
+def raced_stub(individual: dict[str, Any], seed: int, counted: list[int], k: int, best: float) -> dict[str, Any]:
+    """The run.json ``gaher ga evaluate`` writes, instead of training, for a raced-off seed."""
+    return {"status": "raced", "individual": individual["id"], "seed": seed, "counted_epochs": counted,
+            "fitness_bound": fitness_bound(counted, k), "best_so_far": best}
+
+
+def seed_outcomes(run_dirs: list[str], individual: dict[str, Any], population: dict[str, Any],
+                  settings: list[dict[str, Any]]) -> Outcome:
+    """A candidate's outcome over its ``train_seeds``: each seed's run checked (its parameters and
+    seed, or the raced stub racing must have written, exactly where racing stops), then fitness
+    1 / mean counted epochs, or the bound of a raced candidate."""
+    config = population["config"]
+    seeds, cap = train_seeds(config), config["train"]["epochs"]
+    k, best = len(seeds), best_so_far(population["cache"])
+    if len(run_dirs) != k:
+        raise GAError(f"individual {individual['id']}: {len(run_dirs)} run directories for its {k} train_seeds")
+    counted: list[int] = []
+    per_seed: list[dict[str, Any]] = []
+    raced = False
+    for seed, run_dir, expected in zip(seeds, run_dirs, settings, strict=True):
+        where = f"run {run_dir} (individual {individual['id']}, seed {seed})"
+        if raced or raced_off(counted, k, best):
+            raced = True
+            stub = read_run_json(run_dir, individual["id"])
+            if stub != raced_stub(individual, seed, counted, k, best):
+                raise GAError(f"{where}: racing stops this seed (bound {fitness_bound(counted, k):.6g} <= best "
+                              f"{best:.6g}), but run.json is not its raced stub (status {stub.get('status')!r})")
+            per_seed.append({"seed": seed, "status": "raced", "epochs_to_threshold": None,
+                             "env_steps_to_threshold": None, "run": str(run_dir)})
+            continue
+        outcome = run_outcome(run_dir, individual, config, expected)
+        counted.append(counted_epochs(outcome, cap))
+        per_seed.append({"seed": seed, **{f: outcome[f] for f in ("status", "epochs_to_threshold",
+                                                                   "env_steps_to_threshold", "run")}})
+    return {
+        "status": "raced" if raced else "ok",
+        "fitness": fitness_bound(counted, k),
+        "epochs_to_threshold": None,
+        "env_steps_to_threshold": None,
+        "run": str(Path(run_dirs[0]).parent),
+        "mean_epochs": None if raced else sum(counted) / k,
+        "seeds": per_seed,
+    }

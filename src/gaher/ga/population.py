@@ -28,6 +28,8 @@ Outcome = dict[str, Any]
 env_steps_to_threshold, run (the run directory, or None)."""
 
 _RESULT_FIELDS = ("status", "fitness", "epochs_to_threshold", "env_steps_to_threshold", "run")
+_SEEDS_FIELDS = ("mean_epochs", "seeds")
+"""With ``train_seeds`` only: the mean epochs counted over the seeds, and one outcome per seed."""
 
 
 class GAError(RuntimeError):
@@ -39,10 +41,24 @@ def individual_id(generation: int, index: int) -> str:
     return f"g{generation:03d}-i{index:02d}"
 
 
-def cache_key(params: dict[str, float], searched: Iterable[str], train_seed: int) -> str:
-    """'polyak=0.184,gamma=0.880|seed=0': what decides a training's result within one GA run."""
+def cache_key(params: dict[str, float], searched: Iterable[str], train_seed: int | Sequence[int]) -> str:
+    """'polyak=0.184,gamma=0.880|seed=0' ('|seeds=0,1,2' with train_seeds): what decides a
+    candidate's result within one GA run."""
     values = ",".join(f"{name}={params[name]:.3f}" for name in searched)
-    return f"{values}|seed={train_seed}"
+    if isinstance(train_seed, int):
+        return f"{values}|seed={train_seed}"
+    return f"{values}|seeds={','.join(map(str, train_seed))}"
+
+
+def params_of_key(key: str) -> dict[str, float]:
+    """The searched parameters a cache key was made from (the inverse of :func:`cache_key`)."""
+    values = key.split("|", 1)[0]
+    return {name: float(value) for name, value in (item.split("=", 1) for item in values.split(","))}
+
+
+def _key_seeds(config: dict[str, Any]) -> int | list[int]:
+    seeds = config.get("train_seeds")
+    return config["train_seed"] if seeds is None else list(seeds)
 
 
 def all_params(encoding: Encoding, genome: np.ndarray, fixed: dict[str, float]) -> dict[str, float]:
@@ -59,7 +75,7 @@ def _individual(config: dict[str, Any], encoding: Encoding, generation: int, ind
         "index": index,
         "bits": genome_to_str(genome),
         "params": params,
-        "key": cache_key(params, config["searched"], config["train_seed"]),
+        "key": cache_key(params, config["searched"], _key_seeds(config)),
         "origin": origin,
         "parents": parents,
         "evaluation": None,
@@ -91,6 +107,8 @@ def epoch_cap(config: dict[str, Any], cache: dict[str, Any]) -> int:
     cap = config["train"]["epochs"]
     factor = race_factor(config)
     reached = [entry["epochs_to_threshold"] for entry in cache.values() if entry.get("epochs_to_threshold")]
+    reached += [seed["epochs_to_threshold"] for entry in cache.values() for seed in entry.get("seeds", [])
+                if seed.get("epochs_to_threshold")]
     if factor is None or not reached:
         return cap
     return min(cap, math.ceil(factor * min(reached)))
@@ -144,7 +162,7 @@ def check_file(data: Any, kind: str, what: str) -> dict[str, Any]:
             if params != ind["params"]:
                 raise GAError(f"{what}: individual {ind['id']}: params {ind['params']} are not what its bits "
                               f"decode to ({params}); a generation file must not be edited by hand")
-            key = cache_key(params, config["searched"], config["train_seed"])
+            key = cache_key(params, config["searched"], _key_seeds(config))
             if key != ind["key"]:
                 raise GAError(f"{what}: individual {ind['id']}: cache key {ind['key']!r} should be {key!r}")
     except (KeyError, TypeError, ValueError) as err:
@@ -173,9 +191,10 @@ def assess(population: dict[str, Any], outcomes: Sequence[Outcome | None]) -> di
             continue
         if outcome is None or not math.isfinite(outcome["fitness"]) or outcome["fitness"] < 0:
             raise GAError(f"individual {ind['id']}: no valid fitness in outcome {outcome!r}")
-        ind.update({field: outcome[field] for field in _RESULT_FIELDS})
+        fields = _RESULT_FIELDS + tuple(f for f in _SEEDS_FIELDS if f in outcome)
+        ind.update({field: outcome[field] for field in fields})
         ind["fitness_from"] = ind["id"]
-        cache[ind["key"]] = {"individual": ind["id"], **{f: outcome[f] for f in _RESULT_FIELDS}}
+        cache[ind["key"]] = {"individual": ind["id"], **{f: outcome[f] for f in fields}}
     for ind in individuals:
         if ind["evaluation"] != "cache":
             continue
@@ -183,7 +202,7 @@ def assess(population: dict[str, Any], outcomes: Sequence[Outcome | None]) -> di
         if entry is None or entry["individual"] != ind["cached_from"]:
             raise GAError(f"individual {ind['id']} is cached from {ind['cached_from']}, "
                           f"but the cache holds {entry and entry['individual']} for {ind['key']}")
-        ind.update({field: entry[field] for field in _RESULT_FIELDS})
+        ind.update({field: entry[field] for field in _RESULT_FIELDS + _SEEDS_FIELDS if field in entry})
         ind["fitness_from"] = entry["individual"]
     if data["members"] is None:
         data["population"] = [_member(ind) for ind in individuals]
@@ -205,6 +224,9 @@ def assess(population: dict[str, Any], outcomes: Sequence[Outcome | None]) -> di
         "best_fitness": max(ind["fitness"] for ind in individuals),
         "population_best_fitness": max(m["fitness"] for m in data["population"]),
     }
+    if data["config"].get("train_seeds") is not None:
+        data["summary"]["trainings"] = sum(
+            seed["status"] != "raced" for ind in individuals if ind["evaluation"] == "train" for seed in ind["seeds"])
     return data
 
 
@@ -229,9 +251,16 @@ def breed(assessed: dict[str, Any]) -> dict[str, Any]:
     fitness = np.array([m["fitness"] for m in members], dtype=float)
     genomes = [genome_from_str(m["bits"]) for m in members]
     individuals: list[dict[str, Any]] = []
-    if cfg["scheme"] == "random":
-        genomes_now = ops.random_genomes(cfg["population_size"], encoding.length, rng)
-        individuals = [_individual(cfg, encoding, generation, i, g, "random", []) for i, g in enumerate(genomes_now)]
+    if cfg["scheme"] in ("random", "tpe"):
+        if cfg["scheme"] == "random":
+            genomes_now = ops.random_genomes(cfg["population_size"], encoding.length, rng)
+        else:
+            from gaher.ga.tpe import tpe_genomes  # Optuna only where TPE is asked for
+
+            trained = [(params_of_key(key), entry["fitness"]) for key, entry in data["cache"].items()]
+            genomes_now = tpe_genomes(cfg, encoding, trained, rng)
+        individuals = [_individual(cfg, encoding, generation, i, g, cfg["scheme"], [])
+                       for i, g in enumerate(genomes_now)]
         return _file(cfg, generation, individuals, None, copy.deepcopy(data["cache"]))
     if cfg["scheme"] == "generational":
         for i in ops.best_indices(fitness, cfg["elitism"]):
@@ -274,8 +303,8 @@ def best_individual(assessed_files: Sequence[dict[str, Any]]) -> dict[str, Any]:
         "bits": ind["bits"],
         "params": ind["params"],
         "fitness_from": ind["fitness_from"],
-        **{field: ind[field] for field in _RESULT_FIELDS},
+        **{field: ind[field] for field in _RESULT_FIELDS + _SEEDS_FIELDS if field in ind},
         "generations_assessed": len(files),
         "individuals_assessed": len(candidates),
-        "trainings": sum(f["summary"]["trained"] for f in files),
+        "trainings": sum(f["summary"].get("trainings", f["summary"]["trained"]) for f in files),
     }
