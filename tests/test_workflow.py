@@ -247,6 +247,39 @@ def test_the_push_ga_config_refuses_what_would_break_its_comparison(tmp_path, ov
     assert message in out, out[-3000:]
 
 
+def test_the_tournament_arms_plan_the_same_trainings_from_streams_of_their_own(tmp_path):
+    """config/tournament/: every arm plans 21 trainings per run (a seed's training counts one), the
+    random and TPE arms draw none of the paper's GA's generation 0, and seeds3 trains on 3 seeds."""
+    from gaher.ga import planned_trainings
+
+    wf = copy_workflow(tmp_path)
+    gen0 = {}
+    for arm in ("paper_ga", "seeds3", "random", "tpe"):
+        result = _snakemake(wf, "--cores", "1", "--configfile", f"config/tournament/{arm}.yaml", "--until", "ga_init")
+        assert result.returncode == 0, result.stderr[-3000:]
+        experiment = "random" if arm == "random" else "all"
+        for ga_seed in range(5):
+            data = json.loads((wf / f"results/tournament/{arm}/ga/{experiment}/FetchReach-v4/ga{ga_seed}/gen000.json")
+                              .read_text())
+            assert planned_trainings(data["config"]) == 21, arm
+            assert data["config"]["train"]["epochs"] == 15 and data["config"]["bounds"]["q_lr"] == [0.0, 0.1]
+            gen0[arm, ga_seed] = {ind["bits"] for ind in data["individuals"]}
+        if arm == "seeds3":
+            assert data["config"]["train_seeds"] == [0, 1, 2] and data["config"]["fitness"] == "mean_epochs"
+    for ga_seed in range(5):
+        for arm in ("random", "tpe"):
+            assert not gen0[arm, ga_seed] & gen0["paper_ga", ga_seed], (arm, ga_seed)
+
+
+def test_the_held_out_seeds_must_miss_every_train_seed(tmp_path):
+    wf = copy_workflow(tmp_path)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("compare: {seeds: [100, 2]}\n")
+    result = _snakemake(wf, "-n", "--cores", "1", "--configfile", "config/tournament/seeds3.yaml", str(bad))
+    assert result.returncode != 0
+    assert "compare.seeds and ga_all.ga.train_seeds must be disjoint: seed 2" in result.stdout + result.stderr
+
+
 # ---------------------------------------------------------------- end to end (trains, minutes)
 
 
