@@ -484,3 +484,54 @@ def test_a_curve_of_one_epoch_is_drawn_as_a_marked_point():
     plots._curve(ax, pd.concat([one, one.assign(epoch=2, env_steps=8000)]), "epochs", "two epochs")
     markers = {line.get_label(): line.get_marker() for line in ax.get_lines()}
     assert markers["one epoch"] == "o" and markers["two epochs"] in (None, "None", "")
+
+
+def _search_frames() -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """Hand-made tables: random search over polyak and gamma, runs 0 and 1 (its best reaching 3 of 3
+    held-out seeds, and 0 of 3), and the original parameters on the same seeds."""
+    progress = pd.DataFrame({"experiment": ["random"] * 3, "task": ["FetchPush-v4"] * 3, "ga_seed": [0, 0, 1],
+                             "generation": [0, 1, 0], "trained": [6, 5, 11],
+                             "env_steps_trained": [1000, 2000, 5000]})
+    best = pd.DataFrame({"experiment": ["random", "random"], "task": ["FetchPush-v4"] * 2, "ga_seed": [0, 1],
+                         "searched": ["polyak;gamma"] * 2,
+                         **{name: [ORIGINAL_PARAMS[name]] * 2 for name in ORIGINAL_PARAMS}})
+    best["polyak"] = [0.184, 0.5]
+    rows = []
+    for seed, (a, b, original) in enumerate([(9, None, 20), (10, None, None), (12, None, 25)]):
+        for method, variant, ga_seed, epochs in (("random", "random-ga0", 0, a), ("random", "random-ga1", 1, b),
+                                                 ("original", "original", None, original)):
+            rows.append({"task": "FetchPush-v4", "method": method, "variant": variant, "ga_seed": ga_seed,
+                         "seed": 100 + seed, "epochs_to_threshold": epochs,
+                         "env_steps_to_threshold": None if epochs is None else 20000 * epochs, "max_epochs": 30,
+                         **ORIGINAL_PARAMS})
+    return progress, best, logs.with_int_columns(pd.DataFrame(rows))
+
+
+def test_the_search_table_puts_each_run_beside_its_spend_and_counts_never_reached_as_beyond():
+    progress, best, runs = _search_frames()
+    table = tables.search_table(progress, best, runs).set_index(["level", "method", "ga_seed"], drop=False)
+    run0 = table.loc[("run", "random", 0)]
+    assert (run0["trainings"], run0["env_steps_trained"], run0["polyak"]) == (11, 3000, 0.184)
+    assert (run0["reached"], run0["runs"]) == (3, 3)
+    assert (run0["epochs_median"], run0["epochs_low"], run0["epochs_high"]) == (10, 9, 12)
+    assert run0["coverage"] == pytest.approx(0.75)  # the range of 3 values: 1 - 2^(1-3)
+    run1 = table.loc[("run", "random", 1)]
+    assert run1["reached"] == 0 and math.isnan(run1["epochs_median"]) and math.isinf(run1["epochs_low"])
+    original = table[table["level"] == "parameter set"].iloc[0]
+    assert (original["method"], original["reached"], original["epochs_median"], original["epochs_high"]) == \
+        ("original", 2, 25, math.inf)
+    pooled = table[table["level"] == "pooled"].iloc[0]
+    assert (pooled["trainings"], pooled["runs"], pooled["reached"]) == (22, 6, 3)
+    shown = tables.search_display(tables.search_table(progress, best, runs))
+    assert list(shown["Search"]) == ["original (baselines)", "random search over polyak, gamma",
+                                     "random search over polyak, gamma", "random search over polyak, gamma"]
+    assert list(shown["Best's parameters"])[:2] == ["polyak 0.95, gamma 0.98", "polyak 0.184, gamma 0.98"]
+    assert shown["Median epochs [interval]"].iloc[1] == "10 [9, 12]"
+    assert shown["Median epochs [interval]"].iloc[0] == "25 [20, > 30]"
+    assert shown["Median epochs [interval]"].iloc[2] == "n/a (at most half reached) [> 30, > 30]"
+
+
+def test_the_search_table_refuses_held_out_runs_of_a_search_run_without_a_best():
+    progress, best, runs = _search_frames()
+    with pytest.raises(ValueError, match="random GA run 1: held-out runs but no best"):
+        tables.search_table(progress, best[best["ga_seed"] == 0], runs)

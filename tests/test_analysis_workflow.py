@@ -12,13 +12,15 @@ from data.analysis.fake_logs import SNAKEMAKE, workflow_paths, write_fake_tree
 from data.workflow_copy import REPO, copy_workflow
 
 ANALYSIS_RULES = {"aggregate_runs", "aggregate_ga", "summarise_curves", "table_params", "table_epochs",
-                  "table_paired", "plot_reached", "plot_curves", "plot_ga_progress", "paper_numbers", "paper_pdf",
+                  "table_search", "table_paired", "plot_reached", "plot_curves", "plot_ga_progress", "paper_numbers",
+                  "paper_pdf",
                   "all"}
 FIGURES = [f"figures/{name}.{ext}" for name in ("tau_sweep_epochs", "tau_sweep_env_steps", "polyak_gamma_epochs",
                                                 "polyak_gamma_env_steps", "all_params_epochs",
                                                 "all_params_env_steps", "param_sets_epochs",
                                                 "param_sets_env_steps", "ga_progress") for ext in ("pdf", "png")]
-TABLES = [f"tables/{name}.{ext}" for name in ("table_params", "table_epochs") for ext in ("csv", "md", "tex")]
+TABLES = [f"tables/{name}.{ext}" for name in ("table_params", "table_epochs", "table_search")
+          for ext in ("csv", "md", "tex")]
 LATEX = shutil.which("latexmk") is not None and shutil.which("pdflatex") is not None
 
 

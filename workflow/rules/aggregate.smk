@@ -121,3 +121,25 @@ rule table_paired:
     shell:
         "gaher analysis table-paired --runs {input:q} --confidence {params.confidence} "
         "--out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
+
+
+rule table_search:
+    input:
+        progress=res("tables/ga_progress.csv"),
+        best=res("tables/ga_best.csv"),
+        runs=res("tables/runs_compare.csv"),
+    output:
+        csv=report(res("tables/table_search.csv"), caption="../report/table_search.rst", category="GA",
+                   labels={"table": "each search run, held out"}),
+        md=res("tables/table_search.md"),
+        tex=res("tables/table_search.tex"),
+    params:
+        confidence=ANALYSIS["confidence"],
+    log:
+        analysis_log("table_search"),
+    benchmark:
+        analysis_bench("table_search")
+    localrule: True
+    shell:
+        "gaher analysis table-search --progress {input.progress:q} --best {input.best:q} --runs {input.runs:q} "
+        "--confidence {params.confidence} --out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"

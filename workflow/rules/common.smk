@@ -423,7 +423,7 @@ STEP_MEM_MB = config["resources"]["ga_step"]["mem_mb"]
 
 # ---------------------------------------------------------------- analysis (aggregate, plots, paper)
 
-TABLE_NAMES = ("table_params", "table_epochs", "table_paired")
+TABLE_NAMES = ("table_params", "table_epochs", "table_paired", "table_search")
 TABLE_FORMATS = ("csv", "md", "tex")
 FIGURE_AXES = ("epochs", "env_steps")
 CURVE_FIGURES = {

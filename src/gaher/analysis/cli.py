@@ -98,6 +98,17 @@ def _table_paired(args: argparse.Namespace) -> int:
     return 0
 
 
+def _table_search(args: argparse.Namespace) -> int:
+    long = tables.search_table(tables.read_table(args.progress), tables.read_table(args.best),
+                               tables.read_table(args.runs), confidence=args.confidence)
+
+    def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
+        return tables.search_display(frame)
+
+    _write_table(long, display, args.out)
+    return 0
+
+
 def _plot_reached(args: argparse.Namespace) -> int:
     from gaher.analysis import plots  # matplotlib only for the plot commands
 
@@ -227,6 +238,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--confidence", type=float, default=0.95, help="coverage asked of the medians' intervals")
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_paired)
+
+    p = sub.add_parser("table-search", help="each search run's spend and best, held out, beside the named "
+                       "parameter sets")
+    p.add_argument("--progress", required=True, type=Path, help="ga_progress.csv (aggregate-ga)")
+    p.add_argument("--best", required=True, type=Path, help="ga_best.csv (aggregate-ga)")
+    p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
+    p.add_argument("--confidence", type=float, default=0.95, help="coverage of the median's interval")
+    p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
+    p.set_defaults(func=_table_search)
 
     p = sub.add_parser("plot-reached", help="share of each compare variant's seeds that reached the threshold "
                        "by each epoch, a panel per task")

@@ -16,6 +16,7 @@ from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, f
 from gaher.analysis.logs import with_int_columns
 from gaher.analysis.statistics import median_interval, paired_permutation_test, threshold_intervals
 from gaher.atomic import write_text_atomic
+from gaher.config import SEARCHED_PARAMS
 from gaher.layout import ALL_SIX, POLYAK_GAMMA, RANDOM_SEARCH
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import BASELINES_REPORTS, FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
@@ -25,7 +26,7 @@ METHOD_LABELS: dict[str, str] = {
     PAPER_TABLE1_SET: "paper's Table 1 (GA-found)",
     POLYAK_GAMMA: "GA over polyak, gamma",
     ALL_SIX: "GA over all six",
-    RANDOM_SEARCH: "random search over all six",
+    RANDOM_SEARCH: "random search",
 }
 """How the tables name a compare method: the named parameter sets, the GA experiments of Figures 2-4."""
 
@@ -345,3 +346,96 @@ def paired_display(table: pd.DataFrame) -> pd.DataFrame:
             "p (exact, two-sided)": fmt_number(rec.p_value, 3),
         })
     return pd.DataFrame(rows, columns=PAIRED_DISPLAY_COLUMNS)
+
+
+SEARCH_COLUMNS = ["task", "level", "method", "ga_seed", "trainings", "env_steps_trained", "searched",
+                  *SEARCHED_PARAMS, "runs", "reached", "max_epochs", "epochs_median", "epochs_low", "epochs_high",
+                  "coverage", "env_steps_median", "env_steps_low", "env_steps_high"]
+SEARCH_DISPLAY_COLUMNS = ["Task", "Search", "Run", "Trainings", "Env steps spent", "Best's parameters",
+                          "Held-out: reached", "Median epochs [interval]", "Median env steps [interval]",
+                          "Interval coverage"]
+
+
+def _held_out(frame: pd.DataFrame, confidence: float) -> dict:
+    epochs = median_interval(frame["epochs_to_threshold"].to_numpy(dtype=float, na_value=np.nan), confidence)
+    steps = median_interval(frame["env_steps_to_threshold"].to_numpy(dtype=float, na_value=np.nan), confidence)
+    return {"runs": len(frame), "reached": int(frame["epochs_to_threshold"].notna().sum()),
+            "max_epochs": int(frame["max_epochs"].max()), "epochs_median": epochs.median,
+            "epochs_low": epochs.low, "epochs_high": epochs.high, "coverage": epochs.coverage,
+            "env_steps_median": steps.median, "env_steps_low": steps.low, "env_steps_high": steps.high}
+
+
+def search_table(progress: pd.DataFrame, best: pd.DataFrame, runs: pd.DataFrame,
+                 confidence: float = 0.95) -> pd.DataFrame:
+    """Per task, what each search run spent and what its best gave on the held-out seeds: one row
+    per GA (or random-search) run (level 'run'), per search pooled over its runs ('pooled'), and per
+    named parameter set ('parameter set'). Held out: reached k/n and the median epochs and env steps
+    to the threshold with their order-statistic interval, a never-reached run counting as beyond
+    every bound (gaher.analysis.statistics.median_interval), so censored runs are not averaged away."""
+    rows = []
+    for task, frame in runs.groupby("task", sort=True):
+        for method, held in frame[frame["ga_seed"].isna()].groupby("method", sort=True):
+            params = held.iloc[0]
+            rows.append({"task": task, "level": "parameter set", "method": method, "searched": "",
+                         **{name: params[name] for name in SEARCHED_PARAMS}, **_held_out(held, confidence)})
+        searches = frame[frame["ga_seed"].notna()]
+        for method, held_all in searches.groupby("method", sort=True):
+            spent = progress[(progress["experiment"] == method) & (progress["task"] == task)]
+            bests = best[(best["experiment"] == method) & (best["task"] == task)]
+            for ga_seed, held in held_all.groupby("ga_seed", sort=True):
+                run_spent = spent[spent["ga_seed"] == ga_seed]
+                run_best = bests[bests["ga_seed"] == ga_seed]
+                if run_best.empty:
+                    raise ValueError(f"{task} {method} GA run {ga_seed}: held-out runs but no best in ga_best")
+                rows.append({"task": task, "level": "run", "method": method, "ga_seed": int(ga_seed),
+                             "trainings": int(run_spent["trained"].sum()),
+                             "env_steps_trained": int(run_spent["env_steps_trained"].sum()),
+                             "searched": run_best["searched"].iloc[0],
+                             **{name: run_best[name].iloc[0] for name in SEARCHED_PARAMS},
+                             **_held_out(held, confidence)})
+            rows.append({"task": task, "level": "pooled", "method": method,
+                         "trainings": int(spent["trained"].sum()),
+                         "env_steps_trained": int(spent["env_steps_trained"].sum()),
+                         "searched": bests["searched"].iloc[0] if len(bests) else "",
+                         **_held_out(held_all, confidence)})
+    return with_int_columns(pd.DataFrame(rows, columns=SEARCH_COLUMNS))
+
+
+def _bound_text(value: float, beyond: str, fmt) -> str:
+    return beyond if np.isinf(value) else fmt(value)
+
+
+def _search_median(median: float, low: float, high: float, beyond: str, fmt) -> str:
+    bounds = f"[{_bound_text(low, beyond, fmt)}, {_bound_text(high, beyond, fmt)}]"
+    return f"{NA} (at most half reached) {bounds}" if pd.isna(median) else f"{fmt(median)} {bounds}"
+
+
+def search_display(table: pd.DataFrame) -> pd.DataFrame:
+    """The search table for reading: the named parameter sets first, then each search's runs and
+    their pool; the best's parameters are the ones its search searched (the sets show those too)."""
+    rows = []
+    for task, frame in table.groupby("task", sort=True):
+        searched = [name for name in SEARCHED_PARAMS
+                    if any(name in str(s).split(";") for s in frame["searched"] if isinstance(s, str))]
+        shown = searched or list(SEARCHED_PARAMS)
+        for rec in frame.itertuples(index=False):
+            cap = f"> {rec.max_epochs}"
+            label = METHOD_LABELS.get(rec.method, rec.method)
+            if rec.method == RANDOM_SEARCH and isinstance(rec.searched, str) and rec.searched:
+                names = rec.searched.split(";")  # random search searches what its config (or match) says
+                label = f"{label} over {', '.join(names) if len(names) < len(SEARCHED_PARAMS) else 'all six'}"
+            params = (", ".join(f"{name} {fmt_number(getattr(rec, name), 3)}" for name in shown)
+                      if rec.level != "pooled" else NA)
+            rows.append({
+                "Task": task, "Search": label,
+                "Run": {"run": f"seed {rec.ga_seed}", "pooled": "all runs", "parameter set": NA}[rec.level],
+                "Trainings": NA if pd.isna(rec.trainings) else str(rec.trainings),
+                "Env steps spent": fmt_steps(rec.env_steps_trained), "Best's parameters": params,
+                "Held-out: reached": f"{rec.reached}/{rec.runs}",
+                "Median epochs [interval]": _search_median(rec.epochs_median, rec.epochs_low, rec.epochs_high, cap,
+                                                           lambda v: fmt_number(v, 1)),
+                "Median env steps [interval]": _search_median(rec.env_steps_median, rec.env_steps_low,
+                                                              rec.env_steps_high, "never", fmt_steps),
+                "Interval coverage": f"{rec.coverage:.0%}" + (" (the range)" if rec.runs < 6 else ""),
+            })
+    return pd.DataFrame(rows, columns=SEARCH_DISPLAY_COLUMNS)
