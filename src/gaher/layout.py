@@ -20,9 +20,9 @@ GA_EXPERIMENTS: dict[str, tuple[str, ...]] = {
     POLYAK_GAMMA: ("polyak", "gamma"), ALL_SIX: SEARCHED_PARAMS, RANDOM_SEARCH: SEARCHED_PARAMS}
 """GA experiment name (the `experiment` wildcard) -> the parameters its GA searches."""
 GA_CONFIG_BLOCKS: dict[str, str] = {POLYAK_GAMMA: "ga_polyak_gamma", ALL_SIX: "ga_all", RANDOM_SEARCH: "random_search"}
-"""The random-search experiment runs the GA machinery with scheme 'random' (fresh random genomes each
-generation, the same decoding, bounds, training seed, cap and number of evaluations as the GA)."""
-"""GA experiment name -> its block in the workflow config."""
+"""GA experiment name -> its block in the workflow config. The random-search experiment runs the GA
+machinery with scheme 'random' (fresh random genomes each generation, the GA's decoding, bounds,
+training seed and cap)."""
 
 TAU_SWEEP = "tau_sweep"
 COMPARE = "compare"

@@ -4,14 +4,14 @@
 # config["results_dir"] (R) and every list is [] for a disabled experiment:
 #   tau_sweep_runs()                            -> [run.json], every task x polyak x seed of the sweep
 #   tau_sweep_tasks(), tau_sweep_polyaks()      -> the sweep's tasks; its polyak values as path strings ("0.95")
-#   ga_runs(experiment)                         -> [(task, ga_seed)], experiment "polyak_gamma" or "all"
+#   ga_runs(experiment)                         -> [(task, ga_seed)], experiment "polyak_gamma", "all" or "random"
 #   ga_config_file(experiment, task, ga_seed)   -> config.json of that GA run
 #   ga_population_files(experiment, task, ga_seed) -> [genNNN.json], generation order
 #   ga_assessed_files(experiment, task, ga_seed)   -> [genNNN.assessed.json], generation order
 #   ga_best_file(experiment, task, ga_seed)     -> best.json
 #   compare_tasks()                             -> tasks of the comparison
 #   compare_seeds(task)                         -> that task's evaluation seeds (compare.per_task or compare.seeds)
-#   compare_variants(task)                      -> ["original", "paper_table1", "polyak_gamma-ga0", ..., "all-ga0", ...]
+#   compare_variants(task)                      -> ["original", "paper_table1", "polyak_gamma-ga0", ..., "random-ga0", ...]
 #   compare_runs(task)                          -> [run.json], every variant x evaluation seed
 #   compare_run(task, variant, seed)            -> one run.json
 #   default_targets()                           -> every file of the default target (below)
