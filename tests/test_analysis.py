@@ -535,3 +535,26 @@ def test_the_search_table_refuses_held_out_runs_of_a_search_run_without_a_best()
     progress, best, runs = _search_frames()
     with pytest.raises(ValueError, match="random GA run 1: held-out runs but no best"):
         tables.search_table(progress, best[best["ga_seed"] == 0], runs)
+
+
+def _curve_rows(method: str, level: str, group: str, ga_seed: float) -> list[dict]:
+    return [{"task": "FetchPush-v4", "level": level, "group": group, "method": method, "ga_seed": ga_seed,
+             "polyak": np.nan, "stop_at": 0.85, "epoch": e, "env_steps": 20000 * e, "n": 3, "mean": 0.1 * e,
+             "low": 0.05 * e, "high": 0.15 * e, "confidence": 0.95} for e in (1, 2, 3)]
+
+
+def test_the_polyak_gamma_figure_adds_a_row_for_each_control_with_runs():
+    from gaher.analysis import plots
+
+    rows = _curve_rows("original", "variant", "original", np.nan)
+    for method in ("polyak_gamma", "random"):
+        rows += _curve_rows(method, "variant", f"{method}-ga0", 0) + _curve_rows(method, "method", method, np.nan)
+    summary = pd.DataFrame(rows)
+    titles = [ax.get_title() for ax in plots.plot_polyak_gamma(summary, "epochs", "hand-made",
+                                                                controls=("random",)).axes]
+    assert titles == ["(a) FetchPush-v4: each GA run's best vs original", "(b) FetchPush-v4: their average vs original",
+                      "(a) FetchPush-v4: each random search run's best vs original",
+                      "(b) FetchPush-v4: their average vs original"]
+    assert len(plots.plot_polyak_gamma(summary, "epochs", "hand-made").axes) == 2
+    no_random = summary[summary["method"] != "random"]
+    assert len(plots.plot_polyak_gamma(no_random, "epochs", "hand-made", controls=("random",)).axes) == 2

@@ -271,6 +271,18 @@ def test_the_tournament_arms_plan_the_same_trainings_from_streams_of_their_own(t
             assert not gen0[arm, ga_seed] & gen0["paper_ga", ga_seed], (arm, ga_seed)
 
 
+def test_the_push_ga_figure_2_draws_random_search_beside_the_ga(tmp_path):
+    wf = copy_workflow(tmp_path)
+    result = _snakemake(wf, "results/push_ga/figures/polyak_gamma_epochs.png", "-n", "-p", "--cores", "1",
+                        "--configfile", "config/push_ga.yaml")
+    assert result.returncode == 0, result.stderr[-3000:]
+    command = next(line for line in result.stdout.splitlines() if "plot-polyak-gamma" in line)
+    assert "--control random" in command
+    tiny = _snakemake(wf, "results/tiny/figures/polyak_gamma_epochs.png", "-n", "-p", "--cores", "1",
+                      "--configfile", "tests/data/tiny_config.yaml")
+    assert "plot-polyak-gamma" in tiny.stdout and "--control" not in tiny.stdout
+
+
 def test_the_held_out_seeds_must_miss_every_train_seed(tmp_path):
     wf = copy_workflow(tmp_path)
     bad = tmp_path / "bad.yaml"

@@ -50,12 +50,14 @@ class TrainConfig:
                                    "success is >= stop_at, [0, 1]")
     stop: bool = _option(True, "end training at that epoch (the paper's fitness needs no more); "
                                "`gaher train --no-stop` trains every epoch")
-    polyak: float = _option(ORIGINAL_PARAMS["polyak"], "target <- polyak * target + (1 - polyak) * main, once per cycle, [0, 1]")
+    polyak: float = _option(ORIGINAL_PARAMS["polyak"],
+                            "target <- polyak * target + (1 - polyak) * main, once per cycle, [0, 1]")
     gamma: float = _option(ORIGINAL_PARAMS["gamma"], "discount factor, [0, 1]")
     q_lr: float = _option(ORIGINAL_PARAMS["q_lr"], "critic learning rate, [0, 1]")
     pi_lr: float = _option(ORIGINAL_PARAMS["pi_lr"], "actor learning rate, [0, 1]")
     random_eps: float = _option(ORIGINAL_PARAMS["random_eps"], "probability of a uniformly random action, [0, 1]")
-    noise_eps: float = _option(ORIGINAL_PARAMS["noise_eps"], "std of the Gaussian action noise, as a fraction of max_u, [0, 1]")
+    noise_eps: float = _option(ORIGINAL_PARAMS["noise_eps"],
+                               "std of the Gaussian action noise, as a fraction of max_u, [0, 1]")
     n_cycles: int | None = _option(None, "cycles per epoch; default: the task's baselines value (FetchReach 10, "
                                          "else 50), >= 1")
     n_batches: int = _option(40, "gradient updates per cycle, >= 1")

@@ -479,7 +479,11 @@ def figure_summary(wildcards):
 
 
 def figure_command(wildcards):
-    return CURVE_FIGURES[wildcards.figure][1]
+    """The figure's `gaher analysis` command; the polyak/gamma figure gets the rows of random search
+    matched to that GA (it searched polyak and gamma too)."""
+    command = CURVE_FIGURES[wildcards.figure][1]
+    matched = config["random_search"]["enabled"] and config["random_search"]["match"] == "polyak_gamma"
+    return f"{command} --control {RANDOM_SEARCH}" if wildcards.figure == "polyak_gamma" and matched else command
 
 
 def report_tex_inputs(wildcards):

@@ -182,9 +182,10 @@ def _plot(args: argparse.Namespace) -> int:
         return 0
     draw = {"plot-tau-sweep": plots.plot_tau_sweep, "plot-polyak-gamma": plots.plot_polyak_gamma,
             "plot-all-params": plots.plot_all_params, "plot-param-sets": plots.plot_param_sets}[args.command]
+    extra = {"controls": args.controls} if args.command == "plot-polyak-gamma" else {}
     for axis, outs in (("epochs", args.out), ("env_steps", args.env_steps_out)):
         if outs:
-            plots.save_figure(draw(table, axis, args.scale_note), outs)
+            plots.save_figure(draw(table, axis, args.scale_note, **extra), outs)
     return 0
 
 
@@ -289,6 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
         if table == "summary":
             p.add_argument("--env-steps-out", type=Path, action="append", default=[],
                            help=".pdf or .png of the same figure against env steps (comparable across worker counts)")
+        if name == "plot-polyak-gamma":
+            p.add_argument("--control", dest="controls", action="append", default=[],
+                           help="a compare method searched over polyak and gamma beside the GA (random): its rows too")
         p.set_defaults(func=_plot)
     return parser
 

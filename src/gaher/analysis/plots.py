@@ -91,14 +91,17 @@ def _style_axes(ax: Axes, axis: str, title: str, threshold: float | None) -> Non
     ax.set_ylabel("test success rate")
     ax.set_ylim(-0.03, 1.03)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
+    # 'best' places each legend where it covers the fewest points (a learning curve's lower right
+    # is where a task that does not learn keeps its data).
+    ax.legend(fontsize=7, loc="best")
 
 
 def _title(fig: Figure, text: str, scale_note: str) -> None:
-    """The figure's title and scale note, wrapped to the figure's width (a scale note can be long)."""
+    """The figure's title above, its scale note in small type below the panels (a PNG shown on its
+    own, as in the README, still says what it was run at; the report's captions repeat it)."""
     width = int(13 * fig.get_figwidth())
-    lines = [*textwrap.wrap(text, width), *textwrap.wrap(f"scale: {scale_note}", width)]
-    fig.suptitle("\n".join(lines), fontsize=10)
+    fig.suptitle("\n".join(textwrap.wrap(text, width)), fontsize=10)
+    fig.supxlabel("\n".join(textwrap.wrap(f"scale: {scale_note}", int(1.3 * width))), fontsize=7, color="0.35")
 
 
 def _curves_title(fig: Figure, summary: pd.DataFrame, what: str, scale_note: str, axis: str,
@@ -137,28 +140,32 @@ def _compare_tasks(summary: pd.DataFrame, experiment: str) -> list[str]:
 
 
 def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
-                      experiment: str = POLYAK_GAMMA) -> Figure:
-    """The paper's Figures 2-3, one row per task: (a) each GA run's best parameters vs the original,
-    (b) all GA runs pooled vs the original."""
-    title = f"GA over polyak and gamma ({experiment})"
-    tasks = _compare_tasks(summary, experiment)
-    if not tasks:
+                      experiment: str = POLYAK_GAMMA, controls: Sequence[str] = ()) -> Figure:
+    """The paper's Figures 2-3, one row per task and search: (a) each GA run's best parameters vs the
+    original, (b) all GA runs pooled vs the original; then the same for each of ``controls``
+    (random search matched to the GA, which searched polyak and gamma too)."""
+    searches = [experiment, *controls]
+    title = "GA over polyak and gamma" + (" and random search matched to it" if controls else f" ({experiment})")
+    rows = [(task, search) for task in _compare_tasks(summary, experiment) for search in searches
+            if task in _compare_tasks(summary, search)]
+    if not rows:
         return _empty(title, scale_note)
-    fig, axes = _grid(len(tasks), 2)
-    for (ax_a, ax_b), task in zip(axes, tasks, strict=True):
+    fig, axes = _grid(len(rows), 2)
+    for (ax_a, ax_b), (task, search) in zip(axes, rows, strict=True):
         frame = summary[summary["task"] == task]
-        variants = frame[(frame["level"] == "variant") & (frame["method"] == experiment)]
+        variants = frame[(frame["level"] == "variant") & (frame["method"] == search)]
         original = frame[(frame["level"] == "variant") & (frame["method"] == ORIGINAL)]
+        who = "GA" if search == experiment else METHOD_LABELS.get(search, search)
         for ga_seed, curve in variants.groupby("ga_seed", sort=True):
-            _curve(ax_a, curve, axis, f"GA run {ga_seed}")
-        pooled = frame[(frame["level"] == "method") & (frame["method"] == experiment)]
-        _curve(ax_b, pooled, axis, f"average of {variants['ga_seed'].nunique()} GA runs")
+            _curve(ax_a, curve, axis, f"{who} run {ga_seed}")
+        pooled = frame[(frame["level"] == "method") & (frame["method"] == search)]
+        _curve(ax_b, pooled, axis, f"average of {variants['ga_seed'].nunique()} {who} runs")
         for ax in (ax_a, ax_b):
             if not original.empty:
                 _curve(ax, original, axis, "original", **_ORIGINAL_STYLE)
-        _style_axes(ax_a, axis, f"(a) {task}: each GA run's best vs original", _threshold(summary))
+        _style_axes(ax_a, axis, f"(a) {task}: each {who} run's best vs original", _threshold(summary))
         _style_axes(ax_b, axis, f"(b) {task}: their average vs original", _threshold(summary))
-    used = summary[summary["task"].isin(tasks) & summary["method"].isin([experiment, ORIGINAL])]
+    used = summary[summary["task"].isin([task for task, _ in rows]) & summary["method"].isin([*searches, ORIGINAL])]
     _curves_title(fig, used, title, scale_note, axis)
     return fig
 
@@ -248,7 +255,7 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_ylabel("fitness (1 / epochs to threshold)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=6, loc="lower right")
+        ax.legend(fontsize=6, loc="best")
     for ax in flat[len(panels):]:
         ax.set_axis_off()
     runs = count_text(progress.groupby(["experiment", "task"])["ga_seed"].nunique())
