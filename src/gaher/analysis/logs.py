@@ -1,8 +1,8 @@
 """Read raw logs (run directories, GA population files) into tidy pandas frames.
 
-The only module that knows the raw-log layout of docs/architecture.md and docs/ga.md. Where a
-run came from (its experiment variant, its GA run) is read from its place in the layout; what
-it trained (task, seed, parameters) from its own run.json.
+The analysis's one reader of the raw logs; the layout itself is gaher.layout's and the records'
+formats gaher.records'. Where a run came from (its experiment variant, its GA run) is read from its
+place in the layout; what it trained (task, seed, parameters) from its own run.json.
 """
 
 from __future__ import annotations
