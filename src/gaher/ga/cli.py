@@ -19,12 +19,11 @@ from gaher.ga.fitness import (
     best_so_far,
     cached_stub,
     check_cached_stub,
-    counted_epochs,
-    raced_off,
     raced_stub,
     read_run_json,
     run_outcome,
     seed_outcomes,
+    seed_race,
 )
 from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
 from gaher.ga.synthetic import SYNTHETIC_FITNESS, run_synthetic
@@ -97,14 +96,9 @@ def _race_off(args: argparse.Namespace, population: dict[str, Any], ind: dict[st
     """Write the raced stub, and say so, when the earlier seeds show the candidate cannot beat the best."""
     config = population["config"]
     k, best = len(train_seeds(config)), best_so_far(population["cache"])
-    counted, raced = [], False
-    for run_dir in args.previous:
-        record = read_run_json(run_dir, ind["id"])
-        if record.get("status") == "raced":
-            raced = True
-        else:
-            counted.append(counted_epochs(record, config["train"]["epochs"]))
-    if not (raced or raced_off(counted, k, best)):
+    earlier = [read_run_json(run_dir, ind["id"]) for run_dir in args.previous]
+    counted, stop = seed_race(earlier, k, config["train"]["epochs"], best)
+    if not stop:
         return False
     stub = raced_stub(ind, seed, counted, k, best)
     write_json_atomic(out / "run.json", stub)

@@ -153,6 +153,14 @@ def raced_off(counted: list[int], k: int, best: float | None) -> bool:
     return best is not None and len(counted) < k and fitness_bound(counted, k) <= best
 
 
+def seed_race(earlier: list[dict[str, Any]], k: int, cap: int, best: float | None) -> tuple[list[int], bool]:
+    """The counted epochs of a candidate's earlier seeds that trained, and whether its next seed is
+    raced off (an earlier one was, or :func:`raced_off`). ``earlier``: those seeds' run.json records
+    or outcomes, in order. The one rule ``gaher ga evaluate`` applies and ``gaher ga assess`` checks."""
+    counted = [counted_epochs(record, cap) for record in earlier if record.get("status") != "raced"]
+    return counted, any(record.get("status") == "raced" for record in earlier) or raced_off(counted, k, best)
+
+
 def raced_stub(individual: dict[str, Any], seed: int, counted: list[int], k: int, best: float) -> dict[str, Any]:
     """The run.json ``gaher ga evaluate`` writes, instead of training, for a raced-off seed."""
     return {"status": "raced", "individual": individual["id"], "seed": seed, "counted_epochs": counted,
@@ -169,13 +177,11 @@ def seed_outcomes(run_dirs: list[str], individual: dict[str, Any], population: d
     k, best = len(seeds), best_so_far(population["cache"])
     if len(run_dirs) != k:
         raise GAError(f"individual {individual['id']}: {len(run_dirs)} run directories for its {k} train_seeds")
-    counted: list[int] = []
     per_seed: list[dict[str, Any]] = []
-    raced = False
     for seed, run_dir, expected in zip(seeds, run_dirs, settings, strict=True):
         where = f"run {run_dir} (individual {individual['id']}, seed {seed})"
-        if raced or raced_off(counted, k, best):
-            raced = True
+        counted, stop = seed_race(per_seed, k, cap, best)
+        if stop:
             stub = read_run_json(run_dir, individual["id"])
             if stub != raced_stub(individual, seed, counted, k, best):
                 raise GAError(f"{where}: racing stops this seed (bound {fitness_bound(counted, k):.6g} <= best "
@@ -184,9 +190,10 @@ def seed_outcomes(run_dirs: list[str], individual: dict[str, Any], population: d
                              "env_steps_to_threshold": None, "run": str(run_dir)})
             continue
         outcome = run_outcome(run_dir, individual, config, expected)
-        counted.append(counted_epochs(outcome, cap))
         per_seed.append({"seed": seed, **{f: outcome[f] for f in ("status", "epochs_to_threshold",
                                                                    "env_steps_to_threshold", "run")}})
+    counted, _ = seed_race(per_seed, k, cap, best)
+    raced = len(counted) < k
     return {
         "status": "raced" if raced else "ok",
         "fitness": fitness_bound(counted, k),
