@@ -7,7 +7,7 @@ Tables read the aggregated CSVs (never raw logs) and put the published numbers o
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pandas as pd
@@ -319,10 +319,12 @@ def paired_table(runs: pd.DataFrame, baseline: str = ORIGINAL, confidence: float
     return pd.DataFrame(rows, columns=PAIRED_COLUMNS)
 
 
-def _median_text(median: float, low: float, high: float, cap: int) -> str:
-    """'10 [9, 11]'; '> 50' for a bound beyond the cap; 'n/a (at most half reached)' without a median."""
+def _median_text(median: float, low: float, high: float, beyond: str,
+                 fmt: Callable[[float], str] = lambda value: fmt_number(value, 1)) -> str:
+    """'10 [9, 11]'; ``beyond`` ('> 50', 'never') for a bound beyond every run that reached the
+    threshold; 'n/a (at most half reached)' without a median."""
     def bound(value: float) -> str:
-        return f"> {cap}" if np.isinf(value) else fmt_number(value, 1)
+        return beyond if np.isinf(value) else fmt(value)
 
     if pd.isna(median):
         return f"{NA} (at most half reached) [{bound(low)}, {bound(high)}]"
@@ -333,14 +335,15 @@ def paired_display(table: pd.DataFrame) -> pd.DataFrame:
     """The paired comparison for reading; an interval from fewer than 6 seeds is their range."""
     rows = []
     for rec in table.itertuples(index=False):
+        beyond = f"> {rec.max_epochs}"
         rows.append({
             "Task": rec.task, "Parameters": METHOD_LABELS.get(rec.variant, rec.variant),
             "Seeds (paired)": str(rec.pairs), "Reached": f"{rec.reached}/{rec.pairs}",
-            "Median epochs [interval]": _median_text(rec.median, rec.median_low, rec.median_high, rec.max_epochs),
+            "Median epochs [interval]": _median_text(rec.median, rec.median_low, rec.median_high, beyond),
             "Interval coverage": f"{rec.median_coverage:.0%}" + (" (the range)" if rec.pairs < 6 else ""),
             "Original: reached": f"{rec.baseline_reached}/{rec.pairs}",
             "Original: median epochs [interval]": _median_text(rec.baseline_median, rec.baseline_median_low,
-                                                               rec.baseline_median_high, rec.max_epochs),
+                                                               rec.baseline_median_high, beyond),
             "Original - these (epochs, mean)": fmt_number(rec.mean_difference, 1),
             "Faster / slower on": f"{rec.faster} / {rec.slower} of {rec.pairs}",
             "p (exact, two-sided)": fmt_number(rec.p_value, 3),
@@ -401,15 +404,6 @@ def search_table(progress: pd.DataFrame, best: pd.DataFrame, runs: pd.DataFrame,
     return with_int_columns(pd.DataFrame(rows, columns=SEARCH_COLUMNS))
 
 
-def _bound_text(value: float, beyond: str, fmt) -> str:
-    return beyond if np.isinf(value) else fmt(value)
-
-
-def _search_median(median: float, low: float, high: float, beyond: str, fmt) -> str:
-    bounds = f"[{_bound_text(low, beyond, fmt)}, {_bound_text(high, beyond, fmt)}]"
-    return f"{NA} (at most half reached) {bounds}" if pd.isna(median) else f"{fmt(median)} {bounds}"
-
-
 def search_display(table: pd.DataFrame) -> pd.DataFrame:
     """The search table for reading: the named parameter sets first, then each search's runs and
     their pool; the best's parameters are the ones its search searched (the sets show those too)."""
@@ -432,10 +426,9 @@ def search_display(table: pd.DataFrame) -> pd.DataFrame:
                 "Trainings": NA if pd.isna(rec.trainings) else str(rec.trainings),
                 "Env steps spent": fmt_steps(rec.env_steps_trained), "Best's parameters": params,
                 "Held-out: reached": f"{rec.reached}/{rec.runs}",
-                "Median epochs [interval]": _search_median(rec.epochs_median, rec.epochs_low, rec.epochs_high, cap,
-                                                           lambda v: fmt_number(v, 1)),
-                "Median env steps [interval]": _search_median(rec.env_steps_median, rec.env_steps_low,
-                                                              rec.env_steps_high, "never", fmt_steps),
+                "Median epochs [interval]": _median_text(rec.epochs_median, rec.epochs_low, rec.epochs_high, cap),
+                "Median env steps [interval]": _median_text(rec.env_steps_median, rec.env_steps_low,
+                                                            rec.env_steps_high, "never", fmt_steps),
                 "Interval coverage": f"{rec.coverage:.0%}" + (" (the range)" if rec.runs < 6 else ""),
             })
     return pd.DataFrame(rows, columns=SEARCH_DISPLAY_COLUMNS)
