@@ -24,6 +24,7 @@ from pathlib import Path
 
 from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig, train_argv
 from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config, planned_trainings
+from gaher.ga.config import train_seeds
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_SEED_TRAINING
 from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS
 from gaher.layout import GA_TRAINING, RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN
@@ -188,8 +189,7 @@ for _experiment, _block in GA_EXPERIMENTS.items():
 
 if config["compare"]["enabled"]:
     for _experiment in GA_RUNS:
-        _ga_seeds_cfg = _ga_run_config(_experiment, "FetchReach-v4", 0)
-        _train_seeds = _ga_seeds_cfg.get("train_seeds") or [_ga_seeds_cfg.get("train_seed", 0)]
+        _train_seeds = train_seeds(load_ga_config(_ga_run_config(_experiment, "FetchReach-v4", 0)))
         _seed_fields = [("compare.seeds", config["compare"]["seeds"])] + [
             (f"compare.per_task.{t}.seeds", o["seeds"]) for t, o in config["compare"]["per_task"].items() if "seeds" in o]
         for _field, _seeds in _seed_fields:
@@ -328,7 +328,8 @@ def ga_evaluate_index(wildcards):
     return int(wildcards.ind)
 
 
-def _seed_position(wildcards):
+def ga_seed_index(wildcards):
+    """The seed's position in its GA run's train_seeds (gaher ga evaluate --seed-index)."""
     seeds = GA_TRAIN_SEEDS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]
     if seeds is None or int(wildcards.seed) not in seeds:
         raise WorkflowConfigError(f"GA run {wildcards.experiment} {wildcards.task} ga{wildcards.ga_seed} has no "
@@ -336,16 +337,12 @@ def _seed_position(wildcards):
     return seeds.index(int(wildcards.seed))
 
 
-def ga_seed_index(wildcards):
-    return _seed_position(wildcards)
-
-
 def ga_earlier_seed_dirs(wildcards):
     """The individual's trainings on the train_seeds before this one, which racing reads."""
     seeds = GA_TRAIN_SEEDS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]
     base = ga_dir(wildcards.experiment, wildcards.task, wildcards.ga_seed)
     return [f"{base}/{ga_seed_training_dir(int(wildcards.gen), int(wildcards.ind), s)}"
-            for s in seeds[:_seed_position(wildcards)]]
+            for s in seeds[:ga_seed_index(wildcards)]]
 
 
 def ga_earlier_seed_runs(wildcards):
