@@ -261,7 +261,11 @@ def test_number_formats_and_renderers():
 def test_numbers_macros():
     assert numbers.macro_name("epochs", "polyak_gamma", "FetchPickAndPlace-v4") == "EpochsPolyakGammaFetchPickAndPlace"
     assert formatting.count_text([3, 3]) == "3" and formatting.count_text([2, 3]) == "2 to 3"
-    assert numbers.numbers_tex({"B": "2", "A": "1"}).splitlines()[1:] == [r"\newcommand{\A}{1}", r"\newcommand{\B}{2}"]
+    lines = numbers.numbers_tex({"B": "2", "A": "1"}).splitlines()
+    assert lines[-2:] == [r"\newcommand{\A}{1}", r"\newcommand{\B}{2}"]
+    assert len(lines) == 1 + len(numbers.REPORT_PARTS) + 2  # the header, a flag per part, the numbers
+    with pytest.raises(ValueError, match="unknown report part"):
+        numbers.numbers_tex({}, ["ga"])
     with pytest.raises(ValueError, match="letters only"):
         numbers.numbers_tex({"Epochs2": "1"})
 
@@ -307,10 +311,12 @@ def test_cli_from_raw_logs_to_figures_tables_and_numbers(tmp_path, compare_runs,
     pooled = summary[(summary["level"] == "method") & (summary["group"] == "polyak_gamma")]
     assert pooled["n"].tolist() == [2, 2, 2, 2]
     tex = (t / "numbers.tex").read_text()
-    assert r"\newcommand{\ReachedOriginalFetchPush}{1/2}" in tex
-    assert r"\newcommand{\EpochsOriginalFetchPush}{3 [3, 3]}" in tex
+    items = tex.split(r"\newcommand{\CompareTaskItems}{", 1)[1].split("}\n\\newcommand", 1)[0]
+    # One item per task of the comparison (FetchPush only), each method's epochs (reached / runs).
+    assert items.count(r"\item ") == 1 and r"\item FetchPush-v4: original (baselines) 3 [3, 3] epochs" in items
+    assert items.index("original") < items.index("GA over polyak") < items.index("GA over all")
+    assert "(1/2)" in items and "FetchReach" not in items
     assert r"\newcommand{\ScaleNote}{tiny 100\% test\_scale}" in tex
-    assert r"\newcommand{\EpochsOriginalFetchReach}{n/a}" in tex
     for name in ("tau.png", "pg.png", "ga.png"):
         assert (t / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for name in ("tau_steps.pdf", "all.pdf"):

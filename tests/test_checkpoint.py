@@ -15,8 +15,8 @@ import pytest
 
 from gaher import checkpoint as ckpt
 from gaher.config import TrainConfig
-from gaher.records import RUN_JSON, WEIGHTS_NPZ
-from gaher.trainer import WALL_CLOCK_COLUMNS, _exclusive, train
+from gaher.records import RUN_JSON, WALL_CLOCK_COLUMNS, WEIGHTS_NPZ
+from gaher.trainer import _exclusive, train
 
 # Slow enough per epoch (about a second) that a kill after epoch 2 lands before epoch 4 ends.
 TINY = {"task": "FetchReach-v4", "epochs": 4, "n_cycles": 6, "n_batches": 20, "batch_size": 64,

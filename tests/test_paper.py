@@ -73,4 +73,15 @@ def test_every_macro_of_the_report_is_generated_even_for_an_empty_config():
     # Standard LaTeX commands in report.tex are lower case; every capitalised one is a number macro.
     used = set(re.findall(r"\\([A-Z][A-Za-z]*)", tex_without_comments()))
     assert used - set(numbers) == set()
-    assert numbers["EpochsOriginalFetchPush"] == "n/a"
+    assert numbers["CompareTaskItems"] == r"\item n/a"
+
+
+def test_each_part_of_the_report_has_a_flag_and_the_flags_follow_the_parts():
+    """report.tex's \\ifPart... blocks are the parts numbers.tex flags; a part left out is false."""
+    from gaher.analysis.numbers import REPORT_PARTS, part_flag
+
+    used = set(re.findall(r"\\if(Part[A-Za-z]+)", tex_without_comments()))
+    assert used == {part_flag(p) for p in REPORT_PARTS}
+    text = numbers_tex({"ScaleNote": "x"}, ["compare", "search"])
+    assert r"\newif\ifPartCompare\PartComparetrue" in text and r"\newif\ifPartSearch\PartSearchtrue" in text
+    assert r"\newif\ifPartTauSweep\PartTauSweepfalse" in text

@@ -69,6 +69,26 @@ def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path
     assert "10 s per epoch measured): 0.1 h of one core" in text
 
 
+def test_a_ga_run_with_train_seeds_counts_each_seed_and_the_raced_off_ones(tmp_path):
+    """train_seeds: one training per individual and seed (runs/genNNN/indMMM/seed<S>); a raced stub
+    is neither done nor left."""
+    directory = tmp_path / "ga" / "all" / "FetchReach-v4" / "ga0"
+    config = {"population_size": 2, "generations": 2, "searched": ["polyak", "gamma"], "seed": 0,
+              "train_seeds": [0, 1, 2], "fitness": "mean_epochs", "train": {"task": "FetchReach-v4", "epochs": 5}}
+    population = initial_population(config)
+    write_json_atomic(directory / "config.json", population["config"])
+    write_json_atomic(directory / "gen000.json", population)
+    for seed in (0, 1, 2):
+        _finished(directory / "runs" / "gen000" / "ind000" / f"seed{seed}", [0.9])
+    _progress(directory / "runs" / "gen000" / "ind001" / "seed0", [0.1, 0.2])
+    write_json_atomic(directory / "runs" / "gen000" / "ind001" / "seed1" / "run.json", {"status": "raced"})
+    text = report(tmp_path)
+    # Generation 0: 3 done, 1 stopped, 1 raced, 1 not started; generation 1: 2 individuals x 3 seeds.
+    assert "GA all FetchReach-v4 ga0: generations 0/2 assessed; trainings 3 done, 0 running, 8 left, " \
+           "1 raced off" in text
+    assert "stopped ga/all/FetchReach-v4/ga0/runs/gen000/ind001/seed0: epoch 2" in text
+
+
 def test_the_cli_prints_the_report(tmp_path):
     done = subprocess.run([sys.executable, "-m", "gaher", "status", str(tmp_path)], capture_output=True, text=True,
                           timeout=60)

@@ -10,11 +10,10 @@ import pytest
 
 from gaher.config import ConfigError, TrainConfig
 from gaher.envs.fetch import make_fetch_env
+from gaher.records import PROGRESS_COLUMNS, WALL_CLOCK_COLUMNS
 from gaher.tasks import get_task
 from gaher.trainer import (
     EPISODE_STATS_COLUMNS,
-    PROGRESS_COLUMNS,
-    WALL_CLOCK_COLUMNS,
     success_rate,
     summarise_episode_stats,
     train,

@@ -152,26 +152,41 @@ def test_dry_run_of_the_paper_config(tmp_path):
     assert stats["compare_train_ga"] == 17 * 10
 
 
-@pytest.mark.parametrize(
-    ("change", "named"),
-    [
-        ({"ga": {"population_size": 0}}, "population_size"),
-        ({"tau_sweep": {"tasks": ["FetchFly-v9"]}}, "tau_sweep.tasks[0]"),
-        ({"ga_all": {"runs": [{"task": "NoSuchTask-v0", "ga_seeds": [0]}]}}, "ga_all.runs[0].task"),
-        ({"compare": {"seeds": [0, 1]}}, "compare.seeds"),
-        ({"tau_sweep": {"polyaks": [0.125]}}, "tau_sweep.polyaks"),
-        ({"train": {"epochs": "many"}}, "epochs"),
-        ({"compare": {"param_sets": ["original", "paper_table2"]}},
-         "compare.param_sets[1]: unknown parameter set 'paper_table2'"),
-        ({"compare": {"per_task": {"FetchFly-v9": {"seeds": [7]}}}}, "compare.per_task key 'FetchFly-v9'"),
-        ({"compare": {"per_task": {"FetchReach-v4": {"seeds": [0]}}}}, "compare.per_task.FetchReach-v4.seeds"),
-        ({"train": {"epochs": 2.0}}, "config train.epochs = 2.0 must be an integer (write 2, not 2.0)"),
-        ({"train": {"hidden": [32.0, 32]}}, "config train.hidden[0] = 32.0 must be an integer"),
-        ({"compre": {"seeds": [1]}}, "config: unknown top-level key 'compre' (did you mean 'compare'?)"),
-        ({"results_dir": "Snakefile"}, "config results_dir = 'Snakefile': exists and is not a directory"),
-    ],
-)
+# One config per check of gaher.workflow_config (the schema's, then plan_workflow's), each a change
+# merged over the tiny config.
+INVALID_CONFIGS = [
+    # check_config: the schema, one line naming the field
+    ({"train": {"epochs": "many"}}, "epochs"),
+    ({"train": {"epochs": 2.0}}, "config train.epochs = 2.0 must be an integer (write 2, not 2.0)"),
+    ({"train": {"hidden": [32.0, 32]}}, "config train.hidden[0] = 32.0 must be an integer"),
+    ({"compre": {"seeds": [1]}}, "config: unknown top-level key 'compre' (did you mean 'compare'?)"),
+    ({"results_dir": "Snakefile"}, "config results_dir = 'Snakefile': exists and is not a directory"),
+    # plan_workflow: names that must exist
+    ({"tau_sweep": {"tasks": ["FetchFly-v9"]}}, "config tau_sweep.tasks[0] = 'FetchFly-v9': unknown task"),
+    ({"compare": {"tasks": ["FetchFly-v9"]}}, "config compare.tasks[0] = 'FetchFly-v9': unknown task"),
+    ({"compare": {"per_task": {"FetchFly-v9": {"seeds": [7]}}}}, "compare.per_task key 'FetchFly-v9'"),
+    ({"resources": {"train_per_task": {"FetchFly-v9": {"mem_mb": 900}}}}, "resources.train_per_task key 'FetchFly-v9'"),
+    ({"compare": {"param_sets": ["original", "paper_table2"]}},
+     "compare.param_sets[1]: unknown parameter set 'paper_table2'"),
+    ({"tau_sweep": {"polyaks": [0.125]}}, "config tau_sweep.polyaks: 0.125 has more than two decimals"),
+    ({"ga_all": {"runs": [{"task": "NoSuchTask-v0", "ga_seeds": [0]}]}}, "ga_all.runs[0].task"),
+    ({"ga_all": {"runs": [{"task": "FetchReach-v4", "ga_seeds": [0]}, {"task": "FetchReach-v4", "ga_seeds": [1]}]}},
+     "config ga_all.runs[1].task = 'FetchReach-v4' is listed twice"),
+    # plan_workflow: each GA run's config, by the GA's own checks
+    ({"ga": {"population_size": 0}}, "population_size"),
+    ({"ga": {"elitism": 9}}, "config ga / ga_polyak_gamma.ga (GA run polyak_gamma FetchReach-v4 ga0): elitism = 9"),
+    # plan_workflow: held-out seeds
+    ({"compare": {"seeds": [0, 1]}}, "compare.seeds and ga.train_seed must be disjoint: seed 0"),
+    ({"compare": {"per_task": {"FetchReach-v4": {"seeds": [0]}}}}, "compare.per_task.FetchReach-v4.seeds"),
+    # plan_workflow: random search matched to a GA takes none of its own settings
+    ({"random_search": {"enabled": True, "match": "all", "runs": [{"task": "FetchReach-v4", "ga_seeds": [0]}],
+                        "ga": {"population_size": 4}}}, "random_search.ga must be {} with random_search.match"),
+]
+
+
+@pytest.mark.parametrize(("change", "named"), INVALID_CONFIGS)
 def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, change, named):
+    """Snakemake and `gaher config` refuse it with the same line, before any job."""
     wf = copy_workflow(tmp_path)
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(change))
@@ -180,9 +195,13 @@ def test_an_invalid_config_stops_before_any_job_and_names_the_field(tmp_path, ch
     assert result.returncode != 0
     assert named in result.stdout + result.stderr, result.stderr[-3000:]
     assert not (wf / "results").exists(), "a job ran although the config is invalid"
-    if named == "compare.seeds":
-        assert "ga.train_seed" in result.stderr
     assert "$schema" not in result.stdout + result.stderr, "the error is one line, not a dump of the schema"
+    checked = subprocess.run([sys.executable, "-m", "gaher", "config", "tests/data/tiny_config.yaml", str(bad)],
+                             cwd=wf, env=_env(), capture_output=True, text=True, timeout=120)
+    assert checked.returncode == 2, checked.stderr
+    line = checked.stderr.strip().splitlines()
+    assert len(line) == 1 and line[0].startswith("gaher config: error: ") and named in line[0], checked.stderr
+    assert line[0].removeprefix("gaher config: error: ") in result.stdout + result.stderr, "not the same message"
 
 
 def test_named_parameter_sets_expand_per_task_with_their_own_seeds_and_values(tmp_path):
@@ -209,6 +228,11 @@ def test_named_parameter_sets_expand_per_task_with_their_own_seeds_and_values(tm
             assert "--no-stop" not in command  # compare.stop: true
     pick = [c for c in commands if "FetchPickAndPlace-v4" in c]
     assert pick and all("--epochs 50" in c for c in pick)
+    # A config makes the figures of the experiments it has, no others, and its report shows their sections.
+    assert "plot-param-sets" in out and "plot-reached" in out
+    for absent in ("plot-tau-sweep", "plot-polyak-gamma", "plot-all-params", "plot-ga-progress"):
+        assert absent not in out, absent
+    assert "--parts compare " in out
 
 
 def test_the_push_ga_random_search_trains_as_many_as_a_ga_run_from_a_stream_of_its_own(tmp_path):

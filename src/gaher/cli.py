@@ -10,7 +10,7 @@ from pathlib import Path
 
 from gaher.checkpoint import CHECKPOINT_NAME, CheckpointError
 from gaher.config import SEARCHED_PARAMS, ConfigError, TrainConfig
-from gaher.records import WEIGHTS_NPZ
+from gaher.records import RUN_JSON, WEIGHTS_NPZ
 
 
 def _train_parser() -> argparse.ArgumentParser:
@@ -118,7 +118,7 @@ def train_main(argv: list[str]) -> int:
         print(f"gaher train: error: --checkpoint: {err}", file=sys.stderr)
         return 2
     except Exception as err:
-        details = f" (details in {out / 'run.json'})" if (out / "run.json").exists() else ""
+        details = f" (details in {out / RUN_JSON})" if (out / RUN_JSON).exists() else ""
         print(f"gaher train: error: {err}{details}", file=sys.stderr)
         return 1
     log(f"status {record.status}  epochs_to_threshold {record.epochs_to_threshold}  -> {out}")
@@ -127,7 +127,7 @@ def train_main(argv: list[str]) -> int:
 
 def config_main(argv: list[str]) -> int:
     """``gaher config FILE...``: the workflow config files merged over config/config.yaml, checked."""
-    from gaher.workflow_config import ConfigFileError, check_config, merged
+    from gaher.workflow_config import ConfigFileError, check_workflow, merged
 
     parser = argparse.ArgumentParser(prog="gaher config", description="Check workflow config files the way "
                                      "`snakemake --configfile FILE...` reads them; one line per problem.")
@@ -137,11 +137,13 @@ def config_main(argv: list[str]) -> int:
     parser.add_argument("--schema", type=Path, default=Path("workflow/schemas/config.schema.yaml"))
     args = parser.parse_args(argv)
     try:
-        check_config(merged([args.base, *args.files]), args.schema)
+        plan = check_workflow(merged([args.base, *args.files]), args.schema)
     except ConfigFileError as err:
         print(f"gaher config: error: {err}", file=sys.stderr)
         return 2
-    print(f"gaher config: {', '.join(map(str, args.files))}: valid", file=sys.stderr)
+    runs = sum(map(len, plan.ga_runs.values()))
+    print(f"gaher config: {', '.join(map(str, args.files))}: valid ({runs} GA run{'s' * (runs != 1)})",
+          file=sys.stderr)
     return 0
 
 

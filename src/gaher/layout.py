@@ -41,6 +41,26 @@ COMPARE_GA_RUN = "runs/compare/{task}/{experiment}-ga{ga_seed}/seed{seed}"
 GA_VARIANT = "{experiment}-ga{ga_seed}"
 """A compare variant trained with a GA run's best parameters; a named parameter set is its own variant."""
 
+TABLES = "tables"
+"""The tables' directory under a results directory (aggregate.smk writes them; plots, report and
+the cross-study commands read them), with these names:"""
+GA_PROGRESS_TABLE = "ga_progress.csv"
+GA_BEST_TABLE = "ga_best.csv"
+FAMILY_TABLE = "{kind}_{family}.csv"
+FAMILY_TABLE_KINDS: tuple[str, ...] = ("runs", "curves", "curve_summary")
+"""Per run family: one row per run, test success per run and epoch, mean and interval per group and epoch."""
+TABLE_PARAMS, TABLE_EPOCHS, TABLE_PAIRED, TABLE_SEARCH = "table_params", "table_epochs", "table_paired", "table_search"
+REPORT_TABLES: tuple[str, ...] = (TABLE_PARAMS, TABLE_EPOCHS, TABLE_PAIRED, TABLE_SEARCH)
+"""The tables of the report, each written as .csv, .md and .tex (REPORT_TABLE_FORMATS)."""
+REPORT_TABLE_FORMATS: tuple[str, ...] = ("csv", "md", "tex")
+
+GA_CONFIG_FILE = "config.json"
+GA_POPULATION_FILE = "gen{gen}.json"
+GA_ASSESSED_FILE = "gen{gen}.assessed.json"
+GA_BEST_FILE = "best.json"
+"""The files of a GA run directory: its GA config, each generation's population (bred, not yet
+evaluated) and assessed file (with fitnesses), and the run's best individual."""
+
 
 class LayoutError(ValueError):
     """A path is not where the layout puts that kind of output; the message names it."""
@@ -48,6 +68,21 @@ class LayoutError(ValueError):
 
 def ga_variant(experiment: str, ga_seed: int) -> str:
     return GA_VARIANT.format(experiment=experiment, ga_seed=ga_seed)
+
+
+def family_table(kind: str, family: str) -> str:
+    """FAMILY_TABLE of one kind (FAMILY_TABLE_KINDS) and family (or a wildcard)."""
+    return FAMILY_TABLE.format(kind=kind, family=family)
+
+
+def ga_population_file(generation: int) -> str:
+    """GA_POPULATION_FILE as the workflow writes it (three digits)."""
+    return GA_POPULATION_FILE.format(gen=f"{generation:03d}")
+
+
+def ga_assessed_file(generation: int) -> str:
+    """GA_ASSESSED_FILE as the workflow writes it (three digits)."""
+    return GA_ASSESSED_FILE.format(gen=f"{generation:03d}")
 
 
 def ga_training_dir(generation: int, index: int) -> str:

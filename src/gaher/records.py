@@ -1,4 +1,5 @@
-"""The file formats that several stages read: a training's run.json and the GA's generation files.
+"""The file formats that several stages read: a training's run.json and progress.csv, the GA's
+generation files.
 
 One definition of each, imported by the writer and by every reader (the trainer, the GA's fitness
 step, the analysis, the tests' fixtures), so that a reader never re-wraps JSON errors of its own.
@@ -17,6 +18,16 @@ from typing import Any
 from gaher.atomic import write_json_atomic
 
 RUN_JSON = "run.json"
+PROGRESS_CSV = "progress.csv"
+EPOCH, ENV_STEPS, WALL_S, TEST_SUCCESS = "epoch", "env_steps", "wall_s", "test/success_rate"
+PROGRESS_COLUMNS: tuple[str, ...] = (
+    EPOCH, ENV_STEPS, "episodes", "updates", WALL_S, TEST_SUCCESS, "train/success_rate",
+    "test/mean_Q", "train/critic_loss", "train/actor_loss",
+)
+"""progress.csv's columns, one row per epoch (baselines' names): gaher.trainer writes them,
+gaher.records, gaher.status and the analysis read them by these names."""
+WALL_CLOCK_COLUMNS: tuple[str, ...] = (WALL_S,)
+"""The columns that differ between two runs of the same seed."""
 WEIGHTS_NPZ = "weights.npz"
 """The final networks and normaliser statistics, written by `gaher train --save-weights`."""
 TRAIN_LOCK = ".gaher-train.lock"
@@ -103,7 +114,7 @@ def check_run_files(run_dir: str | os.PathLike[str]) -> None:
     if data.get("status") not in TRAINED_STATUSES:
         return
     epochs_run = data.get("epochs_run")
-    progress = Path(run_dir) / "progress.csv"
+    progress = Path(run_dir) / PROGRESS_CSV
     if epochs_run == 0 and not progress.exists():
         return  # diverged in its first epoch: nothing was logged
     try:

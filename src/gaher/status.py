@@ -19,8 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from gaher import layout
-from gaher.ga.config import evaluations_in_generation, validate_ga_config
-from gaher.records import RUN_JSON, TRAIN_LOCK
+from gaher.ga.config import evaluations_in_generation, train_seeds, validate_ga_config
+from gaher.records import PROGRESS_CSV, RUN_JSON, TEST_SUCCESS, TRAIN_LOCK, WALL_S
 
 
 @dataclass
@@ -28,7 +28,7 @@ class Training:
     """One run directory: its state, epochs so far, last test success and mean seconds per epoch."""
 
     path: Path
-    state: str  # "done", "diverged", "error", "cached", "running", "stopped", "not started"
+    state: str  # "done", "diverged", "error", "cached", "raced", "running", "stopped", "not started"
     epochs: int = 0
     last_success: float | None = None
     seconds_per_epoch: float | None = None
@@ -38,7 +38,7 @@ class Training:
 
 def _progress(run_dir: Path) -> tuple[int, float | None, float | None]:
     """(epochs logged, last test success, mean wall seconds per epoch) of progress.csv."""
-    path = run_dir / "progress.csv"
+    path = run_dir / PROGRESS_CSV
     if not path.exists():
         return 0, None, None
     try:
@@ -48,8 +48,8 @@ def _progress(run_dir: Path) -> tuple[int, float | None, float | None]:
         return 0, None, None
     if not rows:
         return 0, None, None
-    wall = float(rows[-1]["wall_s"])
-    return len(rows), float(rows[-1]["test/success_rate"]), wall / len(rows)
+    wall = float(rows[-1][WALL_S])
+    return len(rows), float(rows[-1][TEST_SUCCESS]), wall / len(rows)
 
 
 def _locked(run_dir: Path) -> bool:
@@ -77,7 +77,7 @@ def training(run_dir: Path) -> Training:
         except (OSError, json.JSONDecodeError):
             return Training(run_dir, "error", epochs, last, per_epoch)
         status = record.get("status")
-        state = {"ok": "done", "diverged": "diverged", "cached": "cached"}.get(status, "error")
+        state = {"ok": "done", "diverged": "diverged", "cached": "cached", "raced": "raced"}.get(status, "error")
         cap = (record.get("config") or {}).get("epochs")
         return Training(run_dir, state, epochs, last, per_epoch, record.get("epochs_to_threshold"), cap)
     if _locked(run_dir):
@@ -99,34 +99,36 @@ class GARun:
 
 def ga_run(directory: Path) -> GARun:
     """A GA run from its config.json, generation files, training directories and best.json."""
-    config = validate_ga_config(json.loads((directory / "config.json").read_text()))
+    config = validate_ga_config(json.loads((directory / layout.GA_CONFIG_FILE).read_text()))
     planned = config["generations"]
-    assessed = sum((directory / f"gen{g:03d}.assessed.json").exists() for g in range(planned))
+    assessed = sum((directory / layout.ga_assessed_file(g)).exists() for g in range(planned))
     trainings: list[Training] = []
     left = 0
     best = None
     for g in range(planned):
-        population = directory / f"gen{g:03d}.json"
+        population = directory / layout.ga_population_file(g)
         if not population.exists():
-            # Not bred yet: at most every evaluation trains (the cache may serve some).
-            left += evaluations_in_generation(config, g)
+            # Not bred yet: at most every evaluation trains on every seed (the cache may serve some,
+            # racing may stop some).
+            left += evaluations_in_generation(config, g) * len(train_seeds(config))
             continue
         individuals = json.loads(population.read_text())["individuals"]
         for ind in individuals:
             if ind["evaluation"] != "train":
                 continue
-            state = training(directory / layout.ga_training_dir(g, ind["index"]))
-            trainings.append(state)
-            left += state.state in ("not started", "stopped", "running")
+            for run_dir in layout.ga_individual_dirs(g, ind["index"], config.get("train_seeds")):
+                state = training(directory / run_dir)
+                trainings.append(state)
+                left += state.state in ("not started", "stopped", "running")
     for g in range(planned - 1, -1, -1):
-        path = directory / f"gen{g:03d}.assessed.json"
+        path = directory / layout.ga_assessed_file(g)
         if path.exists():
             candidates = [ind for f in range(g + 1) for ind in
-                          json.loads((directory / f"gen{f:03d}.assessed.json").read_text())["individuals"]]
+                          json.loads((directory / layout.ga_assessed_file(f)).read_text())["individuals"]]
             best = max(candidates, key=lambda ind: ind["fitness"])
             break
-    if (directory / "best.json").exists():
-        best = json.loads((directory / "best.json").read_text())
+    if (directory / layout.GA_BEST_FILE).exists():
+        best = json.loads((directory / layout.GA_BEST_FILE).read_text())
     return GARun(directory, planned, assessed, trainings, left, best, int(config["train"].get("epochs", 50)),
                  list(config["searched"]))
 
@@ -151,7 +153,7 @@ def report(results_dir: Path) -> str:
         return "\n".join([*lines, "  no such directory: nothing has run"])
     rates = [t.seconds_per_epoch for p in _runs_under(results_dir)
              if (t := training(p)).seconds_per_epoch is not None]
-    ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob("*/*/ga*/config.json"))
+    ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob(f"*/*/ga*/{layout.GA_CONFIG_FILE}"))
     seconds_left = 0.0
     known_rate = False
     for directory in ga_dirs:
@@ -160,9 +162,10 @@ def report(results_dir: Path) -> str:
         done = [t for t in run.trainings if t.state in ("done", "diverged")]
         running = [t for t in run.trainings if t.state == "running"]
         rates += [t.seconds_per_epoch for t in run.trainings if t.seconds_per_epoch is not None]
+        raced = sum(t.state == "raced" for t in run.trainings)
         lines.append(f"GA {experiment} {task} ga{seed}: generations {run.generations_assessed}/"
                      f"{run.generations_planned} assessed; trainings {len(done)} done, {len(running)} running, "
-                     f"{run.trainings_left} left")
+                     f"{run.trainings_left} left" + (f", {raced} raced off" if raced else ""))
         if run.best is not None:
             params = ", ".join(f"{k} {run.best['params'][k]}" for k in run.searched)
             lines.append(f"  best so far: {run.best['id']} ({params}), epochs to threshold "

@@ -37,15 +37,20 @@ from gaher.config import TrainConfig
 from gaher.ddpg import DDPG
 from gaher.her import ReplayBuffer, sample_her_transitions
 from gaher.normalizer import Normalizer
-from gaher.records import RUN_JSON, TRAIN_LOCK, WEIGHTS_NPZ, RunRecord
+from gaher.records import (
+    ENV_STEPS,
+    EPOCH,
+    PROGRESS_COLUMNS,
+    PROGRESS_CSV,
+    RUN_JSON,
+    TEST_SUCCESS,
+    TRAIN_LOCK,
+    WALL_S,
+    WEIGHTS_NPZ,
+    RunRecord,
+)
 from gaher.rollout import RolloutWorker
 from gaher.tasks import get_task
-
-PROGRESS_COLUMNS = (
-    "epoch", "env_steps", "episodes", "updates", "wall_s", "test/success_rate", "train/success_rate",
-    "test/mean_Q", "train/critic_loss", "train/actor_loss",
-)
-WALL_CLOCK_COLUMNS = ("wall_s",)
 
 
 class Diverged(RuntimeError):
@@ -270,7 +275,7 @@ class Trainer:
         }
 
 
-FINE_TEST_COLUMNS = ("cycle", "env_steps", "test/success_rate")
+FINE_TEST_COLUMNS = ("cycle", ENV_STEPS, TEST_SUCCESS)
 EPISODE_STATS_COLUMNS = ("epoch", "split", "group", "episodes")
 """episode_stats.csv's leading columns; the env's numeric statistics (their means) follow."""
 
@@ -302,7 +307,7 @@ def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-RUN_FILES = (RUN_JSON, "progress.csv", "fine_tests.csv", "episode_stats.csv", WEIGHTS_NPZ)
+RUN_FILES = (RUN_JSON, PROGRESS_CSV, "fine_tests.csv", "episode_stats.csv", WEIGHTS_NPZ)
 """Every file a training writes in its run directory; a new run removes them all before it writes."""
 
 
@@ -346,7 +351,7 @@ class _Progress:
     stats_rows: list[dict[str, Any]] = field(default_factory=list)
 
     def write(self, out_dir: Path) -> None:
-        write_text_atomic(out_dir / "progress.csv", progress_csv(self.rows))
+        write_text_atomic(out_dir / PROGRESS_CSV, progress_csv(self.rows))
         if self.fine_rows:
             write_text_atomic(out_dir / "fine_tests.csv", fine_tests_csv(self.fine_rows))
         if self.stats_rows:
@@ -456,9 +461,9 @@ def _train(cfg: TrainConfig, out_dir: Path, log, checkpoint: Path | None, checkp
             test_success, mean_q = trainer.test()
             progress.epoch = epoch
             progress.rows.append({
-                "epoch": epoch, "env_steps": progress.env_steps, "episodes": progress.episodes,
-                "updates": progress.updates, "wall_s": round(time.perf_counter() - start, 3),
-                "test/success_rate": test_success,
+                EPOCH: epoch, ENV_STEPS: progress.env_steps, "episodes": progress.episodes,
+                "updates": progress.updates, WALL_S: round(time.perf_counter() - start, 3),
+                TEST_SUCCESS: test_success,
                 "train/success_rate": success_rate(np.concatenate(train_success)), "test/mean_Q": mean_q,
                 "train/critic_loss": critic_loss, "train/actor_loss": actor_loss,
             })
@@ -471,7 +476,7 @@ def _train(cfg: TrainConfig, out_dir: Path, log, checkpoint: Path | None, checkp
             record.final_test_success = test_success
             record.best_test_success = max(record.best_test_success or 0.0, test_success)
             log(f"{name} epoch {epoch}/{cfg.epochs}  test success {test_success:.3f}  "
-                f"env steps {progress.env_steps}  {progress.rows[-1]['wall_s']:.1f} s")
+                f"env steps {progress.env_steps}  {progress.rows[-1][WALL_S]:.1f} s")
             if record.epochs_to_threshold is None and test_success >= cfg.stop_at:
                 record.epochs_to_threshold = epoch
                 record.env_steps_to_threshold = progress.env_steps

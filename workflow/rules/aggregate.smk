@@ -7,8 +7,8 @@ rule aggregate_runs:
         runs=family_run_files,
         progress=family_progress_files,
     output:
-        runs=res("tables/runs_{family}.csv"),
-        curves=res("tables/curves_{family}.csv"),
+        runs=res(TABLES, family_table("runs", "{family}")),
+        curves=res(TABLES, family_table("curves", "{family}")),
     log:
         analysis_log("aggregate_runs_{family}"),
     benchmark:
@@ -26,9 +26,9 @@ rule aggregate_ga:
         assessed=all_ga_assessed,
         best=all_ga_best,
     output:
-        progress=report(res("tables/ga_progress.csv"), caption="../report/ga_progress_table.rst", category="GA",
+        progress=report(res(TABLES, GA_PROGRESS_TABLE), caption="../report/ga_progress_table.rst", category="GA",
                         labels={"table": "GA progress per generation"}),
-        best=report(res("tables/ga_best.csv"), caption="../report/ga_best.rst", category="GA",
+        best=report(res(TABLES, GA_BEST_TABLE), caption="../report/ga_best.rst", category="GA",
                     labels={"table": "each GA run's best"}),
     log:
         analysis_log("aggregate_ga"),
@@ -42,9 +42,9 @@ rule aggregate_ga:
 
 rule summarise_curves:
     input:
-        res("tables/curves_{family}.csv"),
+        res(TABLES, family_table("curves", "{family}")),
     output:
-        res("tables/curve_summary_{family}.csv"),
+        res(TABLES, family_table("curve_summary", "{family}")),
     params:
         resamples=ANALYSIS["bootstrap_resamples"],
         seed=ANALYSIS["bootstrap_seed"],
@@ -64,17 +64,17 @@ rule summarise_curves:
 
 rule table_params:
     input:
-        best=res("tables/ga_best.csv"),
-        runs=res("tables/runs_compare.csv"),
+        best=res(TABLES, GA_BEST_TABLE),
+        runs=res(TABLES, family_table("runs", COMPARE)),
     output:
-        csv=report(res("tables/table_params.csv"), caption="../report/table_params.rst", category="GA",
+        csv=report(res(TABLES, f"{TABLE_PARAMS}.csv"), caption="../report/table_params.rst", category="GA",
                    labels={"table": "Table 1 (parameters)"}),
-        md=res("tables/table_params.md"),
-        tex=res("tables/table_params.tex"),
+        md=res(TABLES, f"{TABLE_PARAMS}.md"),
+        tex=res(TABLES, f"{TABLE_PARAMS}.tex"),
     log:
-        analysis_log("table_params"),
+        analysis_log(TABLE_PARAMS),
     benchmark:
-        analysis_bench("table_params")
+        analysis_bench(TABLE_PARAMS)
     localrule: True
     shell:
         "gaher analysis table-params --best {input.best:q} --runs {input.runs:q} "
@@ -83,20 +83,20 @@ rule table_params:
 
 rule table_epochs:
     input:
-        res("tables/runs_compare.csv"),
+        res(TABLES, family_table("runs", COMPARE)),
     output:
-        csv=report(res("tables/table_epochs.csv"), caption="../report/table_epochs.rst", category="Comparison",
+        csv=report(res(TABLES, f"{TABLE_EPOCHS}.csv"), caption="../report/table_epochs.rst", category="Comparison",
                    labels={"table": "epochs to the threshold"}),
-        md=res("tables/table_epochs.md"),
-        tex=res("tables/table_epochs.tex"),
+        md=res(TABLES, f"{TABLE_EPOCHS}.md"),
+        tex=res(TABLES, f"{TABLE_EPOCHS}.tex"),
     params:
         resamples=ANALYSIS["bootstrap_resamples"],
         seed=ANALYSIS["bootstrap_seed"],
         confidence=ANALYSIS["confidence"],
     log:
-        analysis_log("table_epochs"),
+        analysis_log(TABLE_EPOCHS),
     benchmark:
-        analysis_bench("table_epochs")
+        analysis_bench(TABLE_EPOCHS)
     localrule: True
     shell:
         "gaher analysis table-epochs --runs {input:q} --resamples {params.resamples} --seed {params.seed} "
@@ -105,18 +105,18 @@ rule table_epochs:
 
 rule table_paired:
     input:
-        res("tables/runs_compare.csv"),
+        res(TABLES, family_table("runs", COMPARE)),
     output:
-        csv=report(res("tables/table_paired.csv"), caption="../report/table_paired.rst", category="Comparison",
+        csv=report(res(TABLES, f"{TABLE_PAIRED}.csv"), caption="../report/table_paired.rst", category="Comparison",
                    labels={"table": "paired against the original"}),
-        md=res("tables/table_paired.md"),
-        tex=res("tables/table_paired.tex"),
+        md=res(TABLES, f"{TABLE_PAIRED}.md"),
+        tex=res(TABLES, f"{TABLE_PAIRED}.tex"),
     params:
         confidence=ANALYSIS["confidence"],
     log:
-        analysis_log("table_paired"),
+        analysis_log(TABLE_PAIRED),
     benchmark:
-        analysis_bench("table_paired")
+        analysis_bench(TABLE_PAIRED)
     localrule: True
     shell:
         "gaher analysis table-paired --runs {input:q} --confidence {params.confidence} "
@@ -125,20 +125,20 @@ rule table_paired:
 
 rule table_search:
     input:
-        progress=res("tables/ga_progress.csv"),
-        best=res("tables/ga_best.csv"),
-        runs=res("tables/runs_compare.csv"),
+        progress=res(TABLES, GA_PROGRESS_TABLE),
+        best=res(TABLES, GA_BEST_TABLE),
+        runs=res(TABLES, family_table("runs", COMPARE)),
     output:
-        csv=report(res("tables/table_search.csv"), caption="../report/table_search.rst", category="GA",
+        csv=report(res(TABLES, f"{TABLE_SEARCH}.csv"), caption="../report/table_search.rst", category="GA",
                    labels={"table": "each search run, held out"}),
-        md=res("tables/table_search.md"),
-        tex=res("tables/table_search.tex"),
+        md=res(TABLES, f"{TABLE_SEARCH}.md"),
+        tex=res(TABLES, f"{TABLE_SEARCH}.tex"),
     params:
         confidence=ANALYSIS["confidence"],
     log:
-        analysis_log("table_search"),
+        analysis_log(TABLE_SEARCH),
     benchmark:
-        analysis_bench("table_search")
+        analysis_bench(TABLE_SEARCH)
     localrule: True
     shell:
         "gaher analysis table-search --progress {input.progress:q} --best {input.best:q} --runs {input.runs:q} "

@@ -1,4 +1,4 @@
-# Shared by all the .smk files: config checks beyond the schema, output paths, input functions.
+# Shared by all the .smk files: the checked config's plan (gaher.workflow_config), output paths, input functions.
 #
 # Helpers for the analysis rules (aggregate.smk, plots.smk, paper.smk); every path is under
 # config["results_dir"] (R) and every list is [] for a disabled experiment:
@@ -22,28 +22,26 @@ import shutil
 import sys
 from pathlib import Path
 
-from gaher.config import ORIGINAL_PARAMS, ConfigError, TrainConfig, train_argv
-from gaher.ga import GAConfigError, evaluations_in_generation, load_ga_config, planned_trainings
-from gaher.ga.config import train_seeds
+from gaher.config import train_argv
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_SEED_TRAINING
-from gaher.layout import GA_EXPERIMENTS as LAYOUT_GA_EXPERIMENTS
+from gaher.layout import COMPARE, FAMILY_TABLE_KINDS, GA_BEST_TABLE, GA_PROGRESS_TABLE, REPORT_TABLE_FORMATS
+from gaher.layout import REPORT_TABLES, TABLE_EPOCHS, TABLE_PAIRED, TABLE_PARAMS, TABLE_SEARCH, TABLES
+from gaher.layout import GA_ASSESSED_FILE, GA_BEST_FILE, GA_CONFIG_FILE, GA_POPULATION_FILE, family_table
 from gaher.layout import GA_TRAINING, RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN
-from gaher.layout import ga_individual_dirs, ga_seed_training_dir, ga_variant, polyak_dir
+from gaher.layout import ga_assessed_file, ga_individual_dirs, ga_population_file, ga_seed_training_dir
+from gaher.layout import ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
-from gaher.records import RecordError, check_run_files
-from gaher.tasks import TASKS
-
-
-class WorkflowConfigError(ValueError):
-    """The config passed the schema but is still unusable; the message names the field."""
+from gaher.records import PROGRESS_CSV, RUN_JSON, RecordError, check_run_files
+from gaher.analysis.numbers import REPORT_PARTS, part_flag
+from gaher.layout import ALL_SIX, POLYAK_GAMMA
+from gaher.workflow_config import WorkflowConfigError, compare_settings, plan_workflow, train_settings
 
 
 R = config["results_dir"].rstrip("/")
 ANALYSIS = config["analysis"]
 
-# experiment wildcard -> its config block, and what its GA searches (gaher.layout).
+# experiment wildcard -> its config block (gaher.layout).
 GA_EXPERIMENTS = dict(GA_CONFIG_BLOCKS)
-GA_SEARCHED = {experiment: list(searched) for experiment, searched in LAYOUT_GA_EXPERIMENTS.items()}
 
 # Output path patterns: gaher.layout (GA_RUN, TAU_SWEEP_RUN, COMPARE_*_RUN), relative to R; logs and
 # benchmarks mirror them under R/logs, R/benchmarks.
@@ -64,6 +62,11 @@ def bench_of(*parts):
     return f"{os.path.join(R, 'benchmarks', *parts)}.tsv"
 
 
+def stem(file_name):
+    """A file name without its .json: the name of its log and benchmark."""
+    return file_name.removesuffix(".json")
+
+
 WILDCARD_CONSTRAINTS = {
     "experiment": "|".join(GA_EXPERIMENTS),
     "task": r"[A-Za-z][A-Za-z0-9]*-v\d+",
@@ -76,128 +79,15 @@ WILDCARD_CONSTRAINTS = {
 }
 
 
-# ---------------------------------------------------------------- config checks (before any job)
+# ---------------------------------------------------------------- the config's plan (checked before any job)
 
-
-def _check_task(field, task):
-    if task not in TASKS:
-        raise WorkflowConfigError(f"config {field} = {task!r}: unknown task; choose one of: {', '.join(TASKS)}")
-
-
-def _train_settings(*blocks):
-    """Top-level `train`, overridden by each block in turn; null n_cycles means the task's default."""
-    merged = dict(config["train"])
-    for block in blocks:
-        merged.update(block)
-    return {k: v for k, v in merged.items() if v is not None}
-
-
-def _ga_block(experiment):
-    return config[GA_EXPERIMENTS[experiment]]
-
-
-def _ga_run_config(experiment, task, ga_seed):
-    """The GA config that `gaher ga init` reads for one GA run: shared `ga`, then the experiment's `ga`."""
-    if experiment == RANDOM_SEARCH and config["random_search"]["match"] is not None:
-        return _matched_random_search(task, ga_seed)
-    shared, override = config["ga"], _ga_block(experiment)["ga"]
-    cfg = {k: v for k, v in shared.items() if k != "train"}
-    cfg.update({k: v for k, v in override.items() if k != "train"})
-    cfg["searched"] = GA_SEARCHED[experiment]
-    if experiment == RANDOM_SEARCH:  # the GA's budget and decoding, without selection
-        cfg["scheme"], cfg["elitism"] = "random", 0
-    cfg["seed"] = int(ga_seed)
-    cfg["train"] = {**_train_settings(shared["train"], override.get("train", {})), "task": task}
-    return cfg
-
-
-def _matched_random_search(task, ga_seed):
-    """Random search as the control of the GA experiment random_search.match: that GA's parameters,
-    bounds, cap and training seed, as many trainings as one of its runs plans (gaher.ga.planned_trainings),
-    all in one generation (nothing to race against) and from a stream of its own (rng_stream 1)."""
-    if config["random_search"]["ga"]:
-        raise WorkflowConfigError("config random_search.ga must be {} with random_search.match: the matched "
-                                  "experiment's settings are the control's")
-    cfg = _ga_run_config(config["random_search"]["match"], task, ga_seed)
-    cfg.pop("race_factor", None)
-    try:
-        trainings = planned_trainings(cfg)
-    except GAConfigError as err:
-        raise WorkflowConfigError(f"config random_search.match: {err}") from None
-    cfg.update(scheme="random", elitism=0, rng_stream=1, population_size=trainings, generations=1)
-    return cfg
-
-
-def _train_seed_field(experiment):
-    block = GA_EXPERIMENTS[experiment]
-    name = "train_seeds" if "train_seeds" in {**config["ga"], **_ga_block(experiment)["ga"]} else "train_seed"
-    return f"{block}.ga.{name}" if name in _ga_block(experiment)["ga"] else f"ga.{name}"
-
-
-for _i, _task in enumerate(config["tau_sweep"]["tasks"]):
-    _check_task(f"tau_sweep.tasks[{_i}]", _task)
-for _i, _task in enumerate(config["compare"]["tasks"]):
-    _check_task(f"compare.tasks[{_i}]", _task)
-for _task in config["compare"]["per_task"]:
-    _check_task(f"compare.per_task key {_task!r}", _task)
-for _task in config["resources"]["train_per_task"]:
-    _check_task(f"resources.train_per_task key {_task!r}", _task)
-for _i, _name in enumerate(config["compare"]["param_sets"]):
-    try:
-        param_set(_name)
-    except ValueError as _err:
-        raise WorkflowConfigError(f"config compare.param_sets[{_i}]: {_err}") from None
-for _p in config["tau_sweep"]["polyaks"]:
-    # Directory names carry two decimals (the paper's sweep); a third would silently round.
-    if abs(round(_p, 2) - _p) > 1e-9:
-        raise WorkflowConfigError(f"config tau_sweep.polyaks: {_p!r} has more than two decimals")
-
-# GA runs of the enabled experiments, their configs (validated now, by the GA's own checks) and
-# their number of evaluate jobs per generation: the DAG is fixed before any job runs.
-GA_RUNS = {}
-GA_CONFIGS = {}
-GA_EVALUATIONS = {}
-GA_TRAIN_SEEDS = {}  # GA run -> its train_seeds, or None (one training per individual)
-for _experiment, _block in GA_EXPERIMENTS.items():
-    _seen = set()
-    for _i, _run in enumerate(config[_block]["runs"]):
-        _check_task(f"{_block}.runs[{_i}].task", _run["task"])
-        if _run["task"] in _seen:
-            raise WorkflowConfigError(f"config {_block}.runs[{_i}].task = {_run['task']!r} is listed twice; "
-                                      "give all its GA seeds in one entry")
-        _seen.add(_run["task"])
-    if not config[_block]["enabled"]:
-        continue
-    GA_RUNS[_experiment] = [(r["task"], s) for r in config[_block]["runs"] for s in r["ga_seeds"]]
-    for _task, _seed in GA_RUNS[_experiment]:
-        _cfg = _ga_run_config(_experiment, _task, _seed)
-        try:
-            _full = load_ga_config(_cfg)
-        except GAConfigError as _err:
-            raise WorkflowConfigError(f"config ga / {_block}.ga (GA run {_experiment} {_task} ga{_seed}): "
-                                      f"{_err}") from None
-        try:  # the trainings' options, as the first evaluation will build them
-            TrainConfig.from_dict({**_cfg["train"], **ORIGINAL_PARAMS, "seed": _full["train_seed"]})
-        except ConfigError as _err:
-            raise WorkflowConfigError(f"config train / ga.train / {_block}.ga.train (GA run {_experiment} {_task} "
-                                      f"ga{_seed}): {_err}") from None
-        GA_CONFIGS[(_experiment, _task, _seed)] = _cfg
-        GA_EVALUATIONS[(_experiment, _task, _seed)] = [
-            evaluations_in_generation(_full, g) for g in range(_full["generations"])
-        ]
-        GA_TRAIN_SEEDS[(_experiment, _task, _seed)] = _full.get("train_seeds")
-
-if config["compare"]["enabled"]:
-    for _experiment in GA_RUNS:
-        _train_seeds = train_seeds(load_ga_config(_ga_run_config(_experiment, "FetchReach-v4", 0)))
-        _seed_fields = [("compare.seeds", config["compare"]["seeds"])] + [
-            (f"compare.per_task.{t}.seeds", o["seeds"]) for t, o in config["compare"]["per_task"].items() if "seeds" in o]
-        for _field, _seeds in _seed_fields:
-            for _train_seed in _train_seeds:
-                if _train_seed in _seeds:
-                    raise WorkflowConfigError(
-                        f"config {_field} and {_train_seed_field(_experiment)} must be disjoint: seed {_train_seed} "
-                        "is in both (the comparison must train on seeds the GA never trained on)")
+# gaher.workflow_config.plan_workflow makes every check beyond the schema (the same ones as
+# `gaher config`) and fixes the GA runs, their configs and evaluate jobs per generation.
+PLAN = plan_workflow(config)
+GA_RUNS = PLAN.ga_runs
+GA_CONFIGS = PLAN.ga_configs
+GA_EVALUATIONS = PLAN.ga_evaluations
+GA_TRAIN_SEEDS = PLAN.ga_train_seeds
 
 
 # ---------------------------------------------------------------- helpers for rules and analysis
@@ -213,7 +103,7 @@ def tau_sweep_polyaks():
 
 def tau_sweep_runs():
     return [
-        res(TAU_SWEEP_RUN.format(task=task, polyak=polyak, seed=seed), "run.json")
+        res(TAU_SWEEP_RUN.format(task=task, polyak=polyak, seed=seed), RUN_JSON)
         for task in tau_sweep_tasks()
         for polyak in tau_sweep_polyaks()
         for seed in config["tau_sweep"]["seeds"]
@@ -241,26 +131,27 @@ def ga_generations(experiment, task, ga_seed):
 
 
 def ga_config_file(experiment, task, ga_seed):
-    return f"{ga_dir(experiment, task, ga_seed)}/config.json"
+    return f"{ga_dir(experiment, task, ga_seed)}/{GA_CONFIG_FILE}"
 
 
 def ga_population_files(experiment, task, ga_seed):
-    return [f"{ga_dir(experiment, task, ga_seed)}/gen{g:03d}.json" for g in ga_generations(experiment, task, ga_seed)]
+    return [f"{ga_dir(experiment, task, ga_seed)}/{ga_population_file(g)}"
+            for g in ga_generations(experiment, task, ga_seed)]
 
 
 def ga_run_files(experiment, task, ga_seed):
     """run.json of every individual of every generation of one GA run."""
-    return [f"{d}/run.json" for g in ga_generations(experiment, task, ga_seed)
+    return [f"{d}/{RUN_JSON}" for g in ga_generations(experiment, task, ga_seed)
             for d in ga_run_dirs(experiment, task, ga_seed, g)]
 
 
 def ga_assessed_files(experiment, task, ga_seed):
-    return [f"{ga_dir(experiment, task, ga_seed)}/gen{g:03d}.assessed.json"
+    return [f"{ga_dir(experiment, task, ga_seed)}/{ga_assessed_file(g)}"
             for g in ga_generations(experiment, task, ga_seed)]
 
 
 def ga_best_file(experiment, task, ga_seed):
-    return f"{ga_dir(experiment, task, ga_seed)}/best.json"
+    return f"{ga_dir(experiment, task, ga_seed)}/{GA_BEST_FILE}"
 
 
 def ga_run_dirs(experiment, task, ga_seed, generation):
@@ -295,7 +186,7 @@ def compare_variants(task):
 
 
 def compare_run(task, variant, seed):
-    return res(COMPARE_RUN.format(task=task, variant=variant, seed=seed), "run.json")
+    return res(COMPARE_RUN.format(task=task, variant=variant, seed=seed), RUN_JSON)
 
 
 def compare_runs(task):
@@ -346,12 +237,12 @@ def ga_earlier_seed_dirs(wildcards):
 
 
 def ga_earlier_seed_runs(wildcards):
-    return [f"{d}/run.json" for d in ga_earlier_seed_dirs(wildcards)]
+    return [f"{d}/{RUN_JSON}" for d in ga_earlier_seed_dirs(wildcards)]
 
 
 def ga_generation_runs(wildcards):
     dirs = ga_run_dirs(wildcards.experiment, wildcards.task, wildcards.ga_seed, wildcards.gen)
-    return [f"{d}/run.json" for d in dirs]
+    return [f"{d}/{RUN_JSON}" for d in dirs]
 
 
 def ga_generation_run_dirs(wildcards):
@@ -360,7 +251,7 @@ def ga_generation_run_dirs(wildcards):
 
 def ga_previous_assessed(wildcards):
     previous = int(wildcards.gen) - 1
-    return f"{ga_dir(wildcards.experiment, wildcards.task, wildcards.ga_seed)}/gen{previous:03d}.assessed.json"
+    return f"{ga_dir(wildcards.experiment, wildcards.task, wildcards.ga_seed)}/{ga_assessed_file(previous)}"
 
 
 def ga_run_assessed(wildcards):
@@ -376,24 +267,20 @@ def compare_best_input(wildcards):
 
 
 def tau_sweep_flags(wildcards):
-    return train_flags(_train_settings(config["tau_sweep"]["train"]))
+    return train_flags(train_settings(config, config["tau_sweep"]["train"]))
 
 
 def tau_sweep_threads(wildcards):
-    return _train_settings(config["tau_sweep"]["train"])["threads"]
-
-
-def _compare_settings(task):
-    return _train_settings(config["compare"]["train"], config["compare"]["per_task"].get(task, {}).get("train", {}))
+    return train_settings(config, config["tau_sweep"]["train"])["threads"]
 
 
 def compare_flags(wildcards):
     stop = [] if config["compare"]["stop"] else ["--no-stop"]
-    return " ".join([train_flags(_compare_settings(wildcards.task)), *stop])
+    return " ".join([train_flags(compare_settings(config, wildcards.task)), *stop])
 
 
 def compare_threads(wildcards):
-    return _compare_settings(wildcards.task)["threads"]
+    return compare_settings(config, wildcards.task)["threads"]
 
 
 def param_set_flags(wildcards):
@@ -420,8 +307,6 @@ STEP_MEM_MB = config["resources"]["ga_step"]["mem_mb"]
 
 # ---------------------------------------------------------------- analysis (aggregate, plots, paper)
 
-TABLE_NAMES = ("table_params", "table_epochs", "table_paired", "table_search")
-TABLE_FORMATS = ("csv", "md", "tex")
 FIGURE_AXES = ("epochs", "env_steps")
 CURVE_FIGURES = {
     "tau_sweep": ("tau_sweep", "plot-tau-sweep"),
@@ -460,7 +345,7 @@ def family_run_files(wildcards):
 
 def family_progress_files(wildcards):
     """progress.csv beside each run.json: read too, so a changed curve re-aggregates."""
-    return [str(Path(path).with_name("progress.csv")) for path in family_runs(wildcards.family)]
+    return [str(Path(path).with_name(PROGRESS_CSV)) for path in family_runs(wildcards.family)]
 
 
 def all_ga_assessed(wildcards):
@@ -472,7 +357,7 @@ def all_ga_best(wildcards):
 
 
 def figure_summary(wildcards):
-    return res(f"tables/curve_summary_{CURVE_FIGURES[wildcards.figure][0]}.csv")
+    return res(TABLES, family_table("curve_summary", CURVE_FIGURES[wildcards.figure][0]))
 
 
 def figure_command(wildcards):
@@ -483,9 +368,37 @@ def figure_command(wildcards):
     return f"{command} --control {RANDOM_SEARCH}" if wildcards.figure == "polyak_gamma" and matched else command
 
 
+def report_parts():
+    """The report's parts (gaher.analysis.numbers.REPORT_PARTS) that this config has: their figures
+    are made and their sections shown; no figure or section stands empty."""
+    compared = bool(compare_tasks())
+    has = {
+        "tau_sweep": bool(tau_sweep_tasks()),
+        "polyak_gamma": compared and bool(ga_runs(POLYAK_GAMMA)),
+        "all_params": compared and bool(ga_runs(ALL_SIX)),
+        "compare": compared,
+        "search": bool(ga_runs_all()),
+    }
+    return [part for part in REPORT_PARTS if has[part]]
+
+
+# curve figure -> the report part it belongs to
+FIGURE_PARTS = {"tau_sweep": "tau_sweep", "polyak_gamma": "polyak_gamma", "all_params": "all_params",
+                "param_sets": "compare", "reached_share": "compare", "ga_progress": "search"}
+
+
+def figures_made():
+    """The figures of this config's report parts."""
+    return [figure for figure, part in FIGURE_PARTS.items() if part in report_parts()]
+
+
 def report_tex_inputs(wildcards):
-    """The generated files report.tex includes (\\includegraphics, \\input), under R."""
+    """The generated files report.tex includes (\\includegraphics, \\input), under R: those of a part's
+    \\ifPart... block only where the config has that part."""
     text = re.sub(r"(?<!\\)%.*", "", REPORT_TEX.read_text(encoding="utf-8"))
+    flags = {part_flag(part): part in report_parts() for part in REPORT_PARTS}
+    text = re.sub(r"\\if(Part[A-Za-z]+)\b(.*?)\\fi\b",
+                  lambda block: block[2] if flags[block[1]] else "", text, flags=re.S)
     return [res(path) for path in re.findall(r"\\(?:includegraphics|input)\s*(?:\[[^\]]*\])?\{([^}]+)\}", text)]
 
 
@@ -508,16 +421,17 @@ def default_targets(wildcards):
     targets = []
     for family in RUN_FAMILIES:
         runs = family_runs(family)
-        targets += runs + [str(Path(path).with_name("progress.csv")) for path in runs]
-        targets += [res(f"tables/{kind}_{family}.csv") for kind in ("runs", "curves", "curve_summary")]
+        targets += runs + [str(Path(path).with_name(PROGRESS_CSV)) for path in runs]
+        targets += [res(TABLES, family_table(kind, family)) for kind in FAMILY_TABLE_KINDS]
     for run in ga_runs_all():
         targets += [ga_config_file(*run), *ga_population_files(*run), *ga_run_files(*run),
                     *ga_assessed_files(*run), ga_best_file(*run)]
-    targets += [res("tables/ga_progress.csv"), res("tables/ga_best.csv")]
-    targets += [res(f"tables/{name}.{ext}") for name in TABLE_NAMES for ext in TABLE_FORMATS]
-    targets += [res(f"figures/{figure}_{axis}.{ext}") for figure in CURVE_FIGURES for axis in FIGURE_AXES
+    targets += [res(TABLES, GA_PROGRESS_TABLE), res(TABLES, GA_BEST_TABLE)]
+    targets += [res(TABLES, f"{name}.{ext}") for name in REPORT_TABLES for ext in REPORT_TABLE_FORMATS]
+    targets += [res(f"figures/{figure}_{axis}.{ext}") for figure in figures_made() if figure in CURVE_FIGURES
+                for axis in FIGURE_AXES for ext in ("pdf", "png")]
+    targets += [res(f"figures/{figure}.{ext}") for figure in figures_made() if figure not in CURVE_FIGURES
                 for ext in ("pdf", "png")]
-    targets += [res(f"figures/{name}.{ext}") for name in ("ga_progress", "reached_share") for ext in ("pdf", "png")]
     targets.append(res("paper/numbers.tex"))
     if LATEX:
         targets.append(res("paper/report.pdf"))

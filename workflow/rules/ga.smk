@@ -4,14 +4,14 @@
 
 rule ga_config:
     output:
-        res(GA_RUN, "config.json"),
+        res(GA_RUN, GA_CONFIG_FILE),
     params:
         # The config itself is a param, so changing any GA setting re-runs this GA run.
         ga_config=ga_config_params,
     log:
-        log_of(GA_RUN, "config"),
+        log_of(GA_RUN, stem(GA_CONFIG_FILE)),
     benchmark:
-        bench_of(GA_RUN, "config")
+        bench_of(GA_RUN, stem(GA_CONFIG_FILE))
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -26,13 +26,13 @@ rule ga_config:
 
 rule ga_init:
     input:
-        res(GA_RUN, "config.json"),
+        res(GA_RUN, GA_CONFIG_FILE),
     output:
-        res(GA_RUN, "gen000.json"),
+        res(GA_RUN, ga_population_file(0)),
     log:
-        log_of(GA_RUN, "gen000"),
+        log_of(GA_RUN, stem(ga_population_file(0))),
     benchmark:
-        bench_of(GA_RUN, "gen000")
+        bench_of(GA_RUN, stem(ga_population_file(0)))
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -44,9 +44,9 @@ rule ga_init:
 rule ga_evaluate:
     # One training per individual (or, for a fitness-cache hit, only the cached run.json).
     input:
-        res(GA_RUN, "gen{gen}.json"),
+        res(GA_RUN, GA_POPULATION_FILE),
     output:
-        res(GA_RUN, GA_TRAINING, "run.json"),
+        res(GA_RUN, GA_TRAINING, RUN_JSON),
     params:
         run_dir=run_dir,
         checkpoint=checkpoint_of,
@@ -71,10 +71,10 @@ rule ga_evaluate_seed:
     # With the GA's train_seeds: one training per individual and seed, after the individual's earlier
     # seeds, whose results may race this one off (a stub run.json, no training).
     input:
-        population=res(GA_RUN, "gen{gen}.json"),
+        population=res(GA_RUN, GA_POPULATION_FILE),
         earlier=ga_earlier_seed_runs,
     output:
-        res(GA_RUN, GA_SEED_TRAINING, "run.json"),
+        res(GA_RUN, GA_SEED_TRAINING, RUN_JSON),
     params:
         run_dir=run_dir,
         checkpoint=checkpoint_of,
@@ -98,16 +98,16 @@ rule ga_evaluate_seed:
 
 rule ga_assess:
     input:
-        population=res(GA_RUN, "gen{gen}.json"),
+        population=res(GA_RUN, GA_POPULATION_FILE),
         runs=ga_generation_runs,
     output:
-        res(GA_RUN, "gen{gen}.assessed.json"),
+        res(GA_RUN, GA_ASSESSED_FILE),
     params:
         run_dirs=ga_generation_run_dirs,
     log:
-        log_of(GA_RUN, "gen{gen}.assessed"),
+        log_of(GA_RUN, stem(GA_ASSESSED_FILE)),
     benchmark:
-        bench_of(GA_RUN, "gen{gen}.assessed")
+        bench_of(GA_RUN, stem(GA_ASSESSED_FILE))
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -120,14 +120,14 @@ rule ga_breed:
     input:
         ga_previous_assessed,
     output:
-        res(GA_RUN, "gen{gen}.json"),
+        res(GA_RUN, GA_POPULATION_FILE),
     wildcard_constraints:
         # gen000 comes from ga_init.
         gen=r"(?!000)\d{3}",
     log:
-        log_of(GA_RUN, "gen{gen}"),
+        log_of(GA_RUN, stem(GA_POPULATION_FILE)),
     benchmark:
-        bench_of(GA_RUN, "gen{gen}")
+        bench_of(GA_RUN, stem(GA_POPULATION_FILE))
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,
@@ -140,11 +140,11 @@ rule ga_best:
     input:
         ga_run_assessed,
     output:
-        res(GA_RUN, "best.json"),
+        res(GA_RUN, GA_BEST_FILE),
     log:
-        log_of(GA_RUN, "best"),
+        log_of(GA_RUN, stem(GA_BEST_FILE)),
     benchmark:
-        bench_of(GA_RUN, "best")
+        bench_of(GA_RUN, stem(GA_BEST_FILE))
     resources:
         runtime=STEP_RUNTIME,
         mem_mb=STEP_MEM_MB,

@@ -4,17 +4,18 @@
 
 rule paper_numbers:
     input:
-        tau_runs=res("tables/runs_tau_sweep.csv"),
-        compare_runs=res("tables/runs_compare.csv"),
-        ga_best=res("tables/ga_best.csv"),
-        ga_progress=res("tables/ga_progress.csv"),
-        epochs=res("tables/table_epochs.csv"),
+        tau_runs=res(TABLES, family_table("runs", TAU_SWEEP)),
+        compare_runs=res(TABLES, family_table("runs", COMPARE)),
+        ga_best=res(TABLES, GA_BEST_TABLE),
+        ga_progress=res(TABLES, GA_PROGRESS_TABLE),
+        epochs=res(TABLES, f"{TABLE_EPOCHS}.csv"),
     output:
         res("paper/numbers.tex"),
     params:
         scale_note=config["scale_note"],
         resamples=ANALYSIS["bootstrap_resamples"],
         confidence=ANALYSIS["confidence"],
+        parts=report_parts(),
     log:
         analysis_log("paper/numbers"),
     benchmark:
@@ -24,7 +25,7 @@ rule paper_numbers:
         "gaher analysis numbers --tau-runs {input.tau_runs:q} --compare-runs {input.compare_runs:q} "
         "--ga-best {input.ga_best:q} --ga-progress {input.ga_progress:q} --epochs {input.epochs:q} "
         "--scale-note {params.scale_note:q} --resamples {params.resamples} --confidence {params.confidence} "
-        "--out {output:q} > {log:q} 2>&1"
+        "--parts {params.parts} --out {output:q} > {log:q} 2>&1"
 
 
 rule paper_pdf:

@@ -32,7 +32,7 @@ rule plot_curves:
 
 rule plot_ga_progress:
     input:
-        res("tables/ga_progress.csv"),
+        res(TABLES, GA_PROGRESS_TABLE),
     output:
         pdf=res("figures/ga_progress.pdf"),
         png=report(res("figures/ga_progress.png"), caption="../report/ga_progress.rst", category="Figures",
@@ -51,7 +51,7 @@ rule plot_ga_progress:
 
 rule plot_reached:
     input:
-        res("tables/runs_compare.csv"),
+        res(TABLES, family_table("runs", COMPARE)),
     output:
         pdf=res("figures/reached_share.pdf"),
         png=report(res("figures/reached_share.png"), caption="../report/reached_share.rst", category="Comparison",

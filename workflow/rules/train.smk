@@ -4,8 +4,8 @@
 
 rule tau_sweep_train:
     output:
-        run=res(TAU_SWEEP_RUN, "run.json"),
-        progress=res(TAU_SWEEP_RUN, "progress.csv"),
+        run=res(TAU_SWEEP_RUN, RUN_JSON),
+        progress=res(TAU_SWEEP_RUN, PROGRESS_CSV),
     params:
         run_dir=run_dir,
         checkpoint=checkpoint_of,
@@ -26,8 +26,8 @@ rule tau_sweep_train:
 
 rule compare_train_param_set:
     output:
-        run=res(COMPARE_SET_RUN, "run.json"),
-        progress=res(COMPARE_SET_RUN, "progress.csv"),
+        run=res(COMPARE_SET_RUN, RUN_JSON),
+        progress=res(COMPARE_SET_RUN, PROGRESS_CSV),
     params:
         run_dir=run_dir,
         checkpoint=checkpoint_of,
@@ -51,8 +51,8 @@ rule compare_train_ga:
     input:
         best=compare_best_input,
     output:
-        run=res(COMPARE_GA_RUN, "run.json"),
-        progress=res(COMPARE_GA_RUN, "progress.csv"),
+        run=res(COMPARE_GA_RUN, RUN_JSON),
+        progress=res(COMPARE_GA_RUN, PROGRESS_CSV),
     params:
         run_dir=run_dir,
         checkpoint=checkpoint_of,

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from gaher import layout
 from gaher.analysis import logs, tables
 from gaher.analysis.logs import COMPARE, FAMILIES, LogError
 from gaher.analysis.statistics import curve_intervals
@@ -125,13 +126,13 @@ def _study_arms(specs: list[str]) -> list[tuple[str, str, Path]]:
         directory, sep2, experiment = rest.rpartition(":")
         if not (sep and sep2 and label and directory and experiment):
             raise LogError(f"--arm {spec!r}: expected LABEL=RESULTS_DIR:EXPERIMENT")
-        arms.append((label, experiment, Path(directory) / "tables"))
+        arms.append((label, experiment, Path(directory) / layout.TABLES))
     return arms
 
 
 def _table_ga_study(args: argparse.Namespace) -> int:
     arms = [(label, experiment, *(tables.read_table(tables_dir / name) for name in
-                                  ("ga_progress.csv", "ga_best.csv", "table_epochs.csv")))
+                                  (layout.GA_PROGRESS_TABLE, layout.GA_BEST_TABLE, f"{layout.TABLE_EPOCHS}.csv")))
             for label, experiment, tables_dir in _study_arms(args.arm)]
 
     def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
@@ -152,9 +153,10 @@ def _plot_ga_study(args: argparse.Namespace) -> int:
 
     _check_figure_paths(args.out)
     arms = _study_arms(args.arm)
-    spent = tables.ga_study_spent([(label, experiment, tables.read_table(tables_dir / "ga_progress.csv"))
+    spent = tables.ga_study_spent([(label, experiment, tables.read_table(tables_dir / layout.GA_PROGRESS_TABLE))
                                    for label, experiment, tables_dir in arms])
-    summaries = [(label, tables.read_table(tables_dir / "curve_summary_compare.csv")) for label, _, tables_dir in arms]
+    summary_table = layout.family_table("curve_summary", layout.COMPARE)
+    summaries = [(label, tables.read_table(tables_dir / summary_table)) for label, _, tables_dir in arms]
     held_out = pd.concat([summary[summary["level"] == "method"].assign(arm=label) for label, summary in summaries],
                          ignore_index=True)
     plots.save_figure(plots.plot_ga_study(spent, held_out, args.scale_note), args.out)
@@ -168,7 +170,11 @@ def _numbers(args: argparse.Namespace) -> int:
         tables.read_table(args.tau_runs), tables.read_table(args.compare_runs), tables.read_table(args.ga_best),
         tables.read_table(args.ga_progress), tables.read_table(args.epochs), args.scale_note, args.resamples,
         args.confidence)
-    write_text_atomic(args.out, numbers_tex(numbers))
+    try:
+        text = numbers_tex(numbers, args.parts)
+    except ValueError as err:
+        raise LogError(f"--parts: {err}") from None
+    write_text_atomic(args.out, text)
     return 0
 
 
@@ -274,6 +280,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scale-note", required=True)
     p.add_argument("--resamples", type=int, required=True, help="as given to the table and summary steps")
     p.add_argument("--confidence", type=float, required=True, help="as given to the table and summary steps")
+    p.add_argument("--parts", nargs="*", default=[], metavar="PART",
+                   help="the report parts the config has, whose sections the report shows "
+                        "(gaher.analysis.numbers.REPORT_PARTS)")
     p.add_argument("--out", required=True, type=Path, help="numbers.tex to write")
     p.set_defaults(func=_numbers)
 

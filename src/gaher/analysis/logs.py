@@ -20,7 +20,18 @@ from gaher.analysis.metrics import to_threshold
 from gaher.config import SEARCHED_PARAMS
 from gaher.layout import COMPARE, RUN_FAMILIES, TAU_SWEEP
 from gaher.param_sets import PARAM_SETS
-from gaher.records import TRAINED_STATUSES, RecordError, RunRecord, check_ga_file, read_json_object
+from gaher.records import (
+    ENV_STEPS,
+    EPOCH,
+    PROGRESS_CSV,
+    RUN_JSON,
+    TEST_SUCCESS,
+    TRAINED_STATUSES,
+    RecordError,
+    RunRecord,
+    check_ga_file,
+    read_json_object,
+)
 
 FAMILIES: tuple[str, ...] = RUN_FAMILIES
 """Run families (gaher.layout): the polyak sweep and the comparison."""
@@ -62,7 +73,7 @@ class LogError(ValueError):
 def run_dir(path: str | os.PathLike[str]) -> Path:
     """The run directory of ``path``, which may name the directory or its run.json."""
     path = Path(path)
-    return path.parent if path.name == "run.json" else path
+    return path.parent if path.name == RUN_JSON else path
 
 
 def read_json(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -82,15 +93,15 @@ def parse_variant(variant: str) -> tuple[str, int | None]:
 
 
 def _read_progress(directory: Path, epochs_run: int) -> pd.DataFrame:
-    path = directory / "progress.csv"
+    path = directory / PROGRESS_CSV
     if epochs_run == 0 and not path.exists():
         # A run that diverged in its first epoch logged no epoch at all.
         return pd.DataFrame({"epoch": [], "env_steps": [], "success": []})
     try:
-        frame = pd.read_csv(path, usecols=["epoch", "env_steps", "test/success_rate"])
+        frame = pd.read_csv(path, usecols=[EPOCH, ENV_STEPS, TEST_SUCCESS])
     except (OSError, ValueError) as err:
         raise LogError(f"cannot read {path}: {err}") from None
-    return frame.rename(columns={"test/success_rate": "success"})
+    return frame.rename(columns={TEST_SUCCESS: "success"})
 
 
 def _run_row(directory: Path, family: str) -> tuple[dict[str, Any], pd.DataFrame]:
@@ -171,11 +182,11 @@ def _env_steps_trained(ga_dir: Path, data: dict[str, Any]) -> int:
         statuses = [s["status"] for s in ind["seeds"]] if seeds is not None else [ind["status"]]
         for status, run_dir in zip(statuses, layout.ga_individual_dirs(data["generation"], ind["index"], seeds),
                                    strict=True):
-            progress = ga_dir / run_dir / "progress.csv"
+            progress = ga_dir / run_dir / PROGRESS_CSV
             if status == "raced" or (status == "diverged" and not progress.exists()):
                 continue
             try:
-                steps = pd.read_csv(progress, usecols=["env_steps"])["env_steps"]
+                steps = pd.read_csv(progress, usecols=[ENV_STEPS])[ENV_STEPS]
             except (OSError, ValueError) as err:
                 raise LogError(f"cannot read the env steps of {progress}: {err}") from None
             total += int(steps.iloc[-1]) if len(steps) else 0

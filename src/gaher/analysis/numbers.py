@@ -1,7 +1,9 @@
-"""The report's numbers as LaTeX macros (``\\newcommand``), so that paper/report.tex types none.
+"""The report's numbers as LaTeX macros (``\\newcommand``), so that paper/report.tex types none,
+and the flags of the report's parts (``\\ifPartTauSweep``...), so that it shows only the sections of
+the experiments its config has.
 
-Every macro is defined for each of the paper's five tasks whether or not the config ran it
-('n/a' when it did not), so the report compiles for any config.
+Every macro is defined for any config ('n/a' for what it did not run), so the report compiles for
+any config; the per-task lines hold only the tasks and methods that were run.
 """
 
 from __future__ import annotations
@@ -12,13 +14,21 @@ from collections.abc import Iterable
 import pandas as pd
 
 from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, fmt_steps_interval, tex_escape
+from gaher.analysis.tables import METHOD_LABELS
 from gaher.layout import GA_EXPERIMENTS
-from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
+from gaher.param_sets import PARAM_SETS
 from gaher.published import FOLLOWUP_CITATION, FOLLOWUP_EPOCHS, PAPER_CITATION, task_family
 
 EXPERIMENTS: tuple[str, ...] = tuple(GA_EXPERIMENTS)
 """The GA experiments (gaher.layout): the paper's Figures 2-3 (polyak and gamma) and Figure 4 (all six)."""
 
+METHOD_ORDER: tuple[str, ...] = (*PARAM_SETS, *EXPERIMENTS)
+"""The order of the methods in a task's line: the named parameter sets, then the searches."""
+
+REPORT_PARTS: tuple[str, ...] = ("tau_sweep", "polyak_gamma", "all_params", "compare", "search")
+"""The report's optional parts: the polyak sweep, the two GA experiments' figures, the comparison on
+the evaluation seeds, the search runs themselves (GA or random search). The workflow turns on those its config has
+(common.smk, report_parts) and the report shows each part's sections only when its flag is true."""
 
 
 def macro_name(*parts: str) -> str:
@@ -31,10 +41,33 @@ def _list_text(values: Iterable[object]) -> str:
     return tex_escape(", ".join(str(v) for v in values)) or NA
 
 
-def _method_macro(method: str) -> str:
-    if method == ORIGINAL:
-        return "Original"
-    return "PaperTableOne" if method == PAPER_TABLE1_SET else macro_name("GA", method)
+def part_flag(part: str) -> str:
+    """'tau_sweep' -> 'PartTauSweep': the report's \\ifPartTauSweep ... \\fi."""
+    return macro_name("part", part)
+
+
+def _task_items(epochs: pd.DataFrame) -> str:
+    """One \\item per task of the comparison: each method's epochs and env steps to the threshold
+    (reached / runs), then the follow-up's means; only the tasks and methods that were run."""
+    pooled = epochs[epochs["level"] == "method"]
+    items = []
+    for task in pooled["task"].unique():
+        parts = []
+        rows = sorted(pooled[pooled["task"] == task].itertuples(index=False), key=lambda rec: (
+            METHOD_ORDER.index(rec.method) if rec.method in METHOD_ORDER else len(METHOD_ORDER), rec.method))
+        for rec in rows:
+            epochs_text = fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1)
+            steps_text = fmt_steps_interval(rec.env_steps_mean, rec.env_steps_low, rec.env_steps_high)
+            label = tex_escape(METHOD_LABELS.get(rec.method, rec.method))
+            if rec.reached:
+                parts.append(f"{label} {epochs_text} epochs, {steps_text} steps ({rec.reached}/{rec.runs})")
+            else:
+                parts.append(f"{label} not reached ({rec.reached}/{rec.runs})")
+        followup = FOLLOWUP_EPOCHS.get(task_family(task))
+        tail = "" if followup is None else (f"; follow-up {fmt_number(followup[0], 1)} $\\to$ "
+                                            f"{fmt_number(followup[1], 1)} epochs")
+        items.append(f"\\item {tex_escape(task)}: " + "; ".join(parts) + tail + ".")
+    return "\n".join(items) or f"\\item {NA}"
 
 
 def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: pd.DataFrame,
@@ -61,33 +94,26 @@ def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: 
         "GAGenerations": count_text(ga_best["generations"]),
         "GATrainings": str(int(ga_best["trainings"].sum())),
         "GAIndividuals": str(int(ga_progress["individuals"].sum())),
+        "CompareTaskItems": _task_items(epochs),
     }
     for experiment in EXPERIMENTS:
         best = ga_best[ga_best["experiment"] == experiment]
         numbers[macro_name("GA runs", experiment)] = count_text(best.groupby("task")["ga_seed"].nunique())
         numbers[macro_name("GA tasks", experiment)] = _list_text(sorted(best["task"].unique()))
-    by_family = {task_family(t): t for t in epochs["task"].unique()}
-    pooled = epochs[epochs["level"] == "method"]
-    for family, (followup_original, followup_ga) in FOLLOWUP_EPOCHS.items():
-        numbers[macro_name("Followup original", family)] = fmt_number(followup_original, 1)
-        numbers[macro_name("Followup GA", family)] = fmt_number(followup_ga, 1)
-        for method in (ORIGINAL, PAPER_TABLE1_SET, *EXPERIMENTS):
-            row = pooled[(pooled["task"] == by_family.get(family)) & (pooled["method"] == method)]
-            name = _method_macro(method) + family
-            if row.empty:
-                numbers["Epochs" + name] = numbers["Reached" + name] = numbers["Steps" + name] = NA
-                continue
-            rec = row.iloc[0]
-            numbers["Epochs" + name] = fmt_interval(rec["epochs_mean"], rec["epochs_low"], rec["epochs_high"], 1)
-            numbers["Reached" + name] = f"{rec['reached']}/{rec['runs']}"
-            numbers["Steps" + name] = fmt_steps_interval(rec["env_steps_mean"], rec["env_steps_low"],
-                                                         rec["env_steps_high"])
     return numbers
 
 
-def numbers_tex(numbers: dict[str, str]) -> str:
-    """The macro file: one ``\\newcommand`` per number, sorted by name."""
+def numbers_tex(numbers: dict[str, str], parts: Iterable[str] = ()) -> str:
+    """The macro file: a flag per report part (true for ``parts``), then one ``\\newcommand`` per
+    number, sorted by name."""
+    parts = set(parts)
+    unknown = sorted(parts - set(REPORT_PARTS))
+    if unknown:
+        raise ValueError(f"unknown report part(s) {', '.join(unknown)}; choose from: {', '.join(REPORT_PARTS)}")
     lines = ["% Generated by `gaher analysis numbers` from the aggregated tables; do not edit."]
+    for part in REPORT_PARTS:
+        flag = part_flag(part)
+        lines.append(f"\\newif\\if{flag}\\{flag}{'true' if part in parts else 'false'}")
     for name in sorted(numbers):
         if not re.fullmatch(r"[A-Za-z]+", name):
             raise ValueError(f"{name!r} is not a valid LaTeX macro name (letters only)")

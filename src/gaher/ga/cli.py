@@ -27,7 +27,7 @@ from gaher.ga.fitness import (
 )
 from gaher.ga.population import GAError, assess, best_individual, breed, check_file, initial_population
 from gaher.ga.synthetic import SYNTHETIC_FITNESS, run_synthetic
-from gaher.records import RecordError, read_json_object
+from gaher.records import RUN_JSON, RecordError, read_json_object
 
 
 def _read_ga_file(path: str, kind: str) -> dict[str, Any]:
@@ -53,7 +53,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     config = population["config"]
     seed = _seed_of(args, config)
     if ind["evaluation"] == "cache":
-        write_json_atomic(out / "run.json", cached_stub(ind))
+        write_json_atomic(out / RUN_JSON, cached_stub(ind))
         print(f"{ind['id']}: cached from {ind['cached_from']}, no training")
         return 0
     if seed is not None and _race_off(args, population, ind, seed, out):
@@ -101,7 +101,7 @@ def _race_off(args: argparse.Namespace, population: dict[str, Any], ind: dict[st
     if not stop:
         return False
     stub = raced_stub(ind, seed, counted, k, best)
-    write_json_atomic(out / "run.json", stub)
+    write_json_atomic(out / RUN_JSON, stub)
     print(f"{ind['id']} seed {seed}: raced off (at most {stub['fitness_bound']:.4g} <= best {best:.4g}), no training")
     return True
 

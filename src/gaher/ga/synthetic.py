@@ -13,6 +13,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from gaher import layout
 from gaher.atomic import write_json_atomic
 from gaher.ga.config import validate_ga_config
 from gaher.ga.population import Outcome, assess, best_individual, breed, initial_population
@@ -64,11 +65,11 @@ def run_synthetic(
         assessed = assess(population, outcomes)
         assessed_files.append(assessed)
         if out is not None:
-            write_json_atomic(out / f"gen{generation:03d}.json", population)
-            write_json_atomic(out / f"gen{generation:03d}.assessed.json", assessed)
+            write_json_atomic(out / layout.ga_population_file(generation), population)
+            write_json_atomic(out / layout.ga_assessed_file(generation), assessed)
         if generation + 1 < cfg["generations"]:
             population = breed(assessed)
     best = best_individual(assessed_files)
     if out is not None:
-        write_json_atomic(out / "best.json", best)
+        write_json_atomic(out / layout.GA_BEST_FILE, best)
     return assessed_files, best
