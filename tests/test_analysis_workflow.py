@@ -8,12 +8,13 @@ import shutil
 import subprocess
 
 import pytest
+import yaml
 from data.analysis.fake_logs import SNAKEMAKE, workflow_paths, write_fake_tree
 from data.workflow_copy import REPO, copy_workflow
 
 ANALYSIS_RULES = {"aggregate_runs", "aggregate_ga", "summarise_curves", "table_params", "table_epochs",
                   "table_search", "table_paired", "plot_reached", "plot_curves", "plot_ga_progress", "paper_numbers",
-                  "paper_pdf",
+                  "paper_pdf", "study_table", "plot_study",
                   "all"}
 FIGURES = [f"figures/{name}.{ext}" for name in ("tau_sweep_epochs", "tau_sweep_env_steps", "polyak_gamma_epochs",
                                                 "polyak_gamma_env_steps", "all_params_epochs",
@@ -97,9 +98,42 @@ def test_each_ga_study_arm_regenerates_its_committed_tables_from_its_raw_logs(tm
         shutil.copytree(committed / raw, results / raw)
     override = tmp_path / "here.yaml"
     override.write_text(f"results_dir: {results}\n")
-    configs = [str(wf / f"config/ga_study/{arm}.yaml"), str(wf / "config/ga_study/logs.yaml"), str(override)]
+    arm_configs = ["plain"] if arm == "plain" else ["plain", arm]  # race and fine are overlays of plain
+    configs = [*(str(wf / f"config/ga_study/{c}.yaml") for c in arm_configs), str(wf / "config/ga_study/logs.yaml"),
+               str(override)]
     planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
     assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
     snakemake(wf, "--configfile", *configs, "--omit-from", "paper_pdf")
     for name in ("ga_progress.csv", "ga_best.csv", "table_epochs.csv", "curve_summary_compare.csv"):
         assert (results / "tables" / name).read_bytes() == (committed / "tables" / name).read_bytes(), name
+
+
+def test_the_ga_study_table_and_figure_come_from_a_rule_over_the_arms_committed_tables(tmp_path):
+    """config/ga_study/study.yaml: the study's table and figure, from the arms' committed tables only
+    (no training, no run of its own), come out as committed, byte for byte."""
+    wf = copy_workflow(tmp_path / "wf")
+    study = yaml.safe_load((REPO / "config/ga_study/study.yaml").read_text())["study"]
+    arms = [{**arm, "results_dir": str(REPO / arm["results_dir"])} for arm in study["arms"]]
+    results = tmp_path / "study results"
+    override = tmp_path / "here.yaml"
+    override.write_text(yaml.safe_dump({"results_dir": str(results), "study": {"arms": arms}}))
+    configs = [str(wf / "config/ga_study/study.yaml"), str(override)]
+    planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
+    assert planned == {"study_table": 1, "plot_study": 1, "all": 1}
+    snakemake(wf, "--configfile", *configs)
+    committed = REPO / "results" / "ga_study"
+    for name in ("study.csv", "study.md", "study.png"):
+        assert (results / name).read_bytes() == (committed / name).read_bytes(), name
+    assert not (results / "tables").exists() and not (results / "figures").exists()
+
+
+def test_a_study_arm_without_its_tables_is_named(tmp_path):
+    wf = copy_workflow(tmp_path / "wf")
+    override = tmp_path / "here.yaml"
+    override.write_text(yaml.safe_dump({"results_dir": str(tmp_path / "out"), "study": {"arms": [
+        {"label": "nothing", "results_dir": str(tmp_path / "no arm"), "experiment": "all"}]}}))
+    proc = subprocess.run([SNAKEMAKE, "--cores", "1", "-n", "--configfile", "config/ga_study/study.yaml",
+                           str(override)], cwd=wf, capture_output=True, text=True, timeout=240)
+    assert proc.returncode != 0
+    assert "Missing input files" in proc.stdout + proc.stderr
+    assert str(tmp_path / "no arm" / "tables" / "ga_progress.csv") in proc.stdout + proc.stderr

@@ -172,6 +172,9 @@ INVALID_CONFIGS = [
     ({"ga_all": {"runs": [{"task": "NoSuchTask-v0", "ga_seeds": [0]}]}}, "ga_all.runs[0].task"),
     ({"ga_all": {"runs": [{"task": "FetchReach-v4", "ga_seeds": [0]}, {"task": "FetchReach-v4", "ga_seeds": [1]}]}},
      "config ga_all.runs[1].task = 'FetchReach-v4' is listed twice"),
+    ({"study": {"arms": [{"label": "a", "results_dir": "x", "experiment": "all"},
+                         {"label": "a", "results_dir": "y", "experiment": "random"}]}},
+     "config study.arms[1].label = 'a' is used twice"),
     # plan_workflow: each GA run's config, by the GA's own checks
     ({"ga": {"population_size": 0}}, "population_size"),
     ({"ga": {"elitism": 9}}, "config ga / ga_polyak_gamma.ga (GA run polyak_gamma FetchReach-v4 ga0): elitism = 9"),

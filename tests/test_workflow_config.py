@@ -98,9 +98,10 @@ def test_results_dir_naming_a_file_is_one_line_from_gaher_config(tmp_path, monke
         "name a directory (it is created if missing)"]
 
 
-STUDY_CONFIGS = ["config.yaml", "paper.yaml", "hard_tasks.yaml", "push_ga.yaml",
-                 "ga_study/plain.yaml", "ga_study/race.yaml", "ga_study/fine.yaml"]
-"""Every shipped config that trains (overlays only regenerate from raw logs or narrow these)."""
+STUDY_CONFIGS = ["config.yaml", "paper.yaml", "hard_tasks.yaml", "push_ga.yaml", "ga_study/plain.yaml",
+                 "ga_study/plain.yaml ga_study/race.yaml", "ga_study/plain.yaml ga_study/fine.yaml"]
+"""Every shipped config that trains, as its --configfile list (the GA study's race and fine arms are
+overlays of plain; the other overlays only regenerate from raw logs or narrow these)."""
 
 
 def _trained(config: dict) -> set[tuple[str, int, int]]:
@@ -145,7 +146,7 @@ def test_each_shipped_memory_request_lies_above_the_measured_peak_of_what_it_tra
 
     with open(REPO / "bench" / "results" / "peak_rss.csv", newline="") as handle:
         peaks = {(r["task"], int(r["workers"])): r for r in csv.DictReader(handle)}
-    config = merged([REPO / "config" / "config.yaml", REPO / "config" / name])
+    config = merged([REPO / "config" / "config.yaml", *(REPO / "config" / part for part in name.split())])
     resources = config["resources"]
     for task, workers, worker_cycles in sorted(_trained(config)):
         assert (task, workers) in peaks, f"{name}: no measured peak for {task} with {workers} workers " \

@@ -54,6 +54,12 @@ REPORT_TABLES: tuple[str, ...] = (TABLE_PARAMS, TABLE_EPOCHS, TABLE_PAIRED, TABL
 """The tables of the report, each written as .csv, .md and .tex (REPORT_TABLE_FORMATS)."""
 REPORT_TABLE_FORMATS: tuple[str, ...] = ("csv", "md", "tex")
 
+STUDY = "study"
+"""A study's table and figure across its arms: R/study.{csv,md} and R/study.{png,pdf}."""
+STUDY_TABLE_INPUTS: tuple[str, ...] = (GA_PROGRESS_TABLE, GA_BEST_TABLE, f"{TABLE_EPOCHS}.csv")
+STUDY_FIGURE_INPUTS: tuple[str, ...] = (GA_PROGRESS_TABLE, FAMILY_TABLE.format(kind="curve_summary", family=COMPARE))
+"""The tables of each arm (under its results directory's TABLES) that the study's table and figure read."""
+
 GA_CONFIG_FILE = "config.json"
 GA_POPULATION_FILE = "gen{gen}.json"
 GA_ASSESSED_FILE = "gen{gen}.assessed.json"

@@ -207,6 +207,10 @@ def _check_names(config: dict[str, Any]) -> None:
             param_set(name)
         except ValueError as err:
             raise WorkflowConfigError(f"config compare.param_sets[{i}]: {err}") from None
+    labels = [arm["label"] for arm in config["study"]["arms"]]
+    for i, label in enumerate(labels):
+        if label in labels[:i]:
+            raise WorkflowConfigError(f"config study.arms[{i}].label = {label!r} is used twice; give each arm its own")
     for polyak in config["tau_sweep"]["polyaks"]:
         # Directory names carry two decimals (the paper's sweep); a third would silently round.
         if abs(round(polyak, 2) - polyak) > 1e-9:

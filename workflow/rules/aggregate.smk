@@ -143,3 +143,22 @@ rule table_search:
     shell:
         "gaher analysis table-search --progress {input.progress:q} --best {input.best:q} --runs {input.runs:q} "
         "--confidence {params.confidence} --out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
+
+
+rule study_table:
+    # A study across results directories (config `study.arms`): reads the arms' tables only.
+    input:
+        study_arm_tables(STUDY_TABLE_INPUTS),
+    output:
+        csv=report(res(f"{STUDY}.csv"), caption="../report/study_table.rst", category="Study",
+                   labels={"table": "the study's arms"}),
+        md=res(f"{STUDY}.md"),
+    params:
+        arms=study_arm_flags(),
+    log:
+        analysis_log(f"{STUDY}_table"),
+    benchmark:
+        analysis_bench(f"{STUDY}_table")
+    localrule: True
+    shell:
+        "gaher analysis table-ga-study {params.arms} --out {output.md:q} --out {output.csv:q} > {log:q} 2>&1"

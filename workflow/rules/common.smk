@@ -18,6 +18,7 @@
 
 import os
 import re
+import shlex
 import shutil
 import sys
 from pathlib import Path
@@ -26,6 +27,7 @@ from gaher.config import train_argv
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_SEED_TRAINING
 from gaher.layout import COMPARE, FAMILY_TABLE_KINDS, GA_BEST_TABLE, GA_PROGRESS_TABLE, REPORT_TABLE_FORMATS
 from gaher.layout import REPORT_TABLES, TABLE_EPOCHS, TABLE_PAIRED, TABLE_PARAMS, TABLE_SEARCH, TABLES
+from gaher.layout import STUDY, STUDY_FIGURE_INPUTS, STUDY_TABLE_INPUTS
 from gaher.layout import GA_ASSESSED_FILE, GA_BEST_FILE, GA_CONFIG_FILE, GA_POPULATION_FILE, family_table
 from gaher.layout import GA_TRAINING, RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN
 from gaher.layout import ga_assessed_file, ga_individual_dirs, ga_population_file, ga_seed_training_dir
@@ -412,6 +414,17 @@ def paper_texinputs(wildcards, output):
     return os.path.dirname(os.path.dirname(output[0]))
 
 
+def study_arm_tables(names):
+    """Each study arm's tables of these names (gaher.layout.STUDY_*_INPUTS), under its own results_dir."""
+    return [os.path.join(arm["results_dir"], TABLES, name) for arm in config["study"]["arms"] for name in names]
+
+
+def study_arm_flags():
+    """`--arm LABEL=RESULTS_DIR:EXPERIMENT` per study arm, for table-ga-study and plot-ga-study."""
+    return " ".join(shlex.quote(f"--arm={arm['label']}={arm['results_dir']}:{arm['experiment']}")
+                    for arm in config["study"]["arms"])
+
+
 # ---------------------------------------------------------------- the default target
 
 
@@ -419,6 +432,10 @@ def default_targets(wildcards):
     """Every file the default run makes, intermediates included: a deleted run.json, generation
     file or aggregated table is then rebuilt by the next run instead of silently left stale."""
     targets = []
+    if config["study"]["arms"]:
+        targets += [res(f"{STUDY}.{ext}") for ext in ("csv", "md", "png", "pdf")]
+    if not report_parts():
+        return targets  # a study config alone: no run of its own, so no empty tables, figures or report
     for family in RUN_FAMILIES:
         runs = family_runs(family)
         targets += runs + [str(Path(path).with_name(PROGRESS_CSV)) for path in runs]

@@ -66,3 +66,24 @@ rule plot_reached:
     shell:
         "gaher analysis plot-reached --runs {input:q} --scale-note {params.scale_note:q} "
         "--out {output.pdf:q} --out {output.png:q} > {log:q} 2>&1"
+
+
+rule plot_study:
+    # The study's figure across its arms (config `study.arms`), from their tables only.
+    input:
+        study_arm_tables(STUDY_FIGURE_INPUTS),
+    output:
+        png=report(res(f"{STUDY}.png"), caption="../report/study_figure.rst", category="Study",
+                   labels={"figure": "the study's arms"}),
+        pdf=res(f"{STUDY}.pdf"),
+    params:
+        arms=study_arm_flags(),
+        scale_note=config["scale_note"],
+    log:
+        analysis_log(f"{STUDY}_figure"),
+    benchmark:
+        analysis_bench(f"{STUDY}_figure")
+    localrule: True
+    shell:
+        "gaher analysis plot-ga-study {params.arms} --scale-note {params.scale_note:q} "
+        "--out {output.png:q} --out {output.pdf:q} > {log:q} 2>&1"

@@ -234,6 +234,27 @@ properties:
             seeds: {$ref: "#/$defs/seeds", minItems: 1, description: "evaluation seeds of this task"}
             train: {$ref: "#/$defs/train_override", description: "training options of this task; left-out fields inherit compare.train"}
       train: {$ref: "#/$defs/train_override", default: {}, description: "training options of the comparison; left-out fields inherit `train`"}
+  study:
+    description: >-
+      A study across results directories, each arm a GA experiment of its own config's run (the GA
+      study, the tournament; docs/ga.md): its table and figure (R/study.{csv,md,png,pdf}) from the
+      arms' tables alone. Each arm's tables come from its own config's run, before this one.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      arms:
+        type: array
+        default: []
+        description: "the arms in the table's and figure's order ([] = no study)"
+        items:
+          type: object
+          required: [label, results_dir, experiment]
+          additionalProperties: false
+          properties:
+            label: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "the arm's name in the table and figure"}
+            results_dir: {type: string, minLength: 1, description: "the results_dir of the arm's own config"}
+            experiment: {type: string, enum: [polyak_gamma, all, random], description: "the arm's GA experiment there"}
   resources:
     description: Snakemake resources of each kind of job (runtime in minutes).
     type: object

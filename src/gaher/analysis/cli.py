@@ -131,8 +131,7 @@ def _study_arms(specs: list[str]) -> list[tuple[str, str, Path]]:
 
 
 def _table_ga_study(args: argparse.Namespace) -> int:
-    arms = [(label, experiment, *(tables.read_table(tables_dir / name) for name in
-                                  (layout.GA_PROGRESS_TABLE, layout.GA_BEST_TABLE, f"{layout.TABLE_EPOCHS}.csv")))
+    arms = [(label, experiment, *(tables.read_table(tables_dir / name) for name in layout.STUDY_TABLE_INPUTS))
             for label, experiment, tables_dir in _study_arms(args.arm)]
 
     def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
@@ -153,9 +152,9 @@ def _plot_ga_study(args: argparse.Namespace) -> int:
 
     _check_figure_paths(args.out)
     arms = _study_arms(args.arm)
-    spent = tables.ga_study_spent([(label, experiment, tables.read_table(tables_dir / layout.GA_PROGRESS_TABLE))
+    progress_table, summary_table = layout.STUDY_FIGURE_INPUTS
+    spent = tables.ga_study_spent([(label, experiment, tables.read_table(tables_dir / progress_table))
                                    for label, experiment, tables_dir in arms])
-    summary_table = layout.family_table("curve_summary", layout.COMPARE)
     summaries = [(label, tables.read_table(tables_dir / summary_table)) for label, _, tables_dir in arms]
     held_out = pd.concat([summary[summary["level"] == "method"].assign(arm=label) for label, summary in summaries],
                          ignore_index=True)
