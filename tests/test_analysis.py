@@ -442,6 +442,45 @@ def test_paired_permutation_test_is_exact_and_counts_censored_runs_at_the_cap_pl
         statistics.paired_permutation_test([1, 2], [1], censored_at=3)
 
 
+def test_two_sample_permutation_test_enumerates_every_split():
+    # 3 vs 3: C(6, 3) = 20 splits; only the observed one and its mirror reach |mean difference| 3.
+    test = statistics.two_sample_permutation_test([1, 2, 3], [4, 5, 6])
+    assert (test.n_a, test.n_b, test.mean_difference) == (3, 3, -3.0) and test.p_value == pytest.approx(0.1)
+    assert statistics.two_sample_permutation_test([2, 2], [2, 2, 2]).p_value == 1.0
+    # 5 vs 5, fully separated: 2 of 252 splits.
+    assert statistics.two_sample_permutation_test([1] * 5, [9] * 5).p_value == pytest.approx(2 / 252)
+    with pytest.raises(ValueError, match="counted values"):
+        statistics.two_sample_permutation_test([1, np.nan], [2])
+
+
+def _arm_runs(arm_epochs: dict[int, list[float]], original: list[float], experiment: str = "all",
+              seeds: tuple[int, ...] = (100, 101, 102), cap: int = 8) -> pd.DataFrame:
+    rows = [{"task": "FetchReach-v4", "method": experiment, "ga_seed": g, "seed": s, "epochs_to_threshold": e,
+             "max_epochs": cap} for g, epochs in arm_epochs.items() for s, e in zip(seeds, epochs, strict=True)]
+    rows += [{"task": "FetchReach-v4", "method": "original", "ga_seed": np.nan, "seed": s, "epochs_to_threshold": e,
+              "max_epochs": cap} for s, e in zip(seeds, original, strict=True)]
+    return pd.DataFrame(rows)
+
+
+def test_study_tests_count_never_reached_at_the_cap_plus_one_and_test_runs_and_seeds():
+    original = [4, 5, 6]
+    ref = _arm_runs({0: [2, 2, 2], 1: [3, 3, 3]}, original)
+    # Arm b: one best never reaches the threshold on seed 102 (counted 9), the other is slow.
+    other = _arm_runs({0: [5, 5, np.nan], 1: [7, 7, 7]}, original, experiment="random")
+    table = tables.study_tests([("a", "all", ref), ("b", "random", other)], reference="a")
+    a, b = table.iloc[0], table.iloc[1]
+    assert (a.ga_runs, a.seeds, a.epochs_mean) == (2, 3, 2.5) and math.isnan(a.reference_p)
+    assert b.epochs_mean == pytest.approx(((5 + 5 + 9) / 3 + 7) / 2)
+    assert b.reference_difference == pytest.approx(b.epochs_mean - 2.5) and b.reference_p == pytest.approx(2 / 6)
+    # Per seed, the original minus b's mean over its runs: 4 - 6, 5 - 6, 6 - 8.
+    assert b.original_difference == pytest.approx(((4 - 6) + (5 - 6) + (6 - 8)) / 3)
+    assert (b.original_faster, b.original_slower) == (0, 3) and b.original_p == pytest.approx(0.25)
+    shown = tables.study_tests_display(table)
+    assert shown.iloc[0, 3] == "(the reference, a)" and "n = 2 vs 2" in shown.iloc[1, 3]
+    with pytest.raises(ValueError, match="held-out seeds differ"):
+        tables.study_tests([("a", "all", ref), ("c", "all", _arm_runs({0: [1, 1]}, [4, 5], seeds=(100, 101)))], "a")
+
+
 def test_the_paired_table_pairs_each_variant_with_the_original_on_shared_seeds(compare_runs):
     runs, _ = logs.load_runs(compare_runs, "compare")
     table = tables.paired_table(runs)

@@ -14,7 +14,7 @@ from data.workflow_copy import REPO, copy_workflow
 
 ANALYSIS_RULES = {"aggregate_runs", "aggregate_ga", "summarise_curves", "table_params", "table_epochs",
                   "table_search", "table_paired", "plot_reached", "plot_curves", "plot_ga_progress", "paper_numbers",
-                  "paper_pdf", "study_table", "plot_study",
+                  "paper_pdf", "study_table", "plot_study", "study_tests",
                   "all"}
 FIGURES = [f"figures/{name}.{ext}" for name in ("tau_sweep_epochs", "tau_sweep_env_steps", "polyak_gamma_epochs",
                                                 "polyak_gamma_env_steps", "all_params_epochs",
@@ -119,10 +119,10 @@ def test_the_ga_study_table_and_figure_come_from_a_rule_over_the_arms_committed_
     override.write_text(yaml.safe_dump({"results_dir": str(results), "study": {"arms": arms}}))
     configs = [str(wf / "config/ga_study/study.yaml"), str(override)]
     planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
-    assert planned == {"study_table": 1, "plot_study": 1, "all": 1}
+    assert planned == {"study_table": 1, "plot_study": 1, "study_tests": 1, "all": 1}
     snakemake(wf, "--configfile", *configs)
     committed = REPO / "results" / "ga_study"
-    for name in ("study.csv", "study.md", "study.png"):
+    for name in ("study.csv", "study.md", "study.png", "study_tests.csv", "study_tests.md"):
         assert (results / name).read_bytes() == (committed / name).read_bytes(), name
     assert not (results / "tables").exists() and not (results / "figures").exists()
 

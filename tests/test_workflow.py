@@ -175,6 +175,8 @@ INVALID_CONFIGS = [
     ({"study": {"arms": [{"label": "a", "results_dir": "x", "experiment": "all"},
                          {"label": "a", "results_dir": "y", "experiment": "random"}]}},
      "config study.arms[1].label = 'a' is used twice"),
+    ({"study": {"reference": "b", "arms": [{"label": "a", "results_dir": "x", "experiment": "all"}]}},
+     "config study.reference = 'b': not an arm's label; choose one of: a"),
     # plan_workflow: each GA run's config, by the GA's own checks
     ({"ga": {"population_size": 0}}, "population_size"),
     ({"ga": {"elitism": 9}}, "config ga / ga_polyak_gamma.ga (GA run polyak_gamma FetchReach-v4 ga0): elitism = 9"),

@@ -58,7 +58,11 @@ STUDY = "study"
 """A study's table and figure across its arms: R/study.{csv,md} and R/study.{png,pdf}."""
 STUDY_TABLE_INPUTS: tuple[str, ...] = (GA_PROGRESS_TABLE, GA_BEST_TABLE, f"{TABLE_EPOCHS}.csv")
 STUDY_FIGURE_INPUTS: tuple[str, ...] = (GA_PROGRESS_TABLE, FAMILY_TABLE.format(kind="curve_summary", family=COMPARE))
-"""The tables of each arm (under its results directory's TABLES) that the study's table and figure read."""
+STUDY_TESTS = "study_tests"
+"""Each arm tested against the study's reference arm and the original: R/study_tests.{csv,md}."""
+STUDY_TESTS_INPUTS: tuple[str, ...] = (FAMILY_TABLE.format(kind="runs", family=COMPARE),)
+"""The tables of each arm (under its results directory's TABLES) that the study's table, figure and
+tests read."""
 
 GA_CONFIG_FILE = "config.json"
 GA_POPULATION_FILE = "gen{gen}.json"

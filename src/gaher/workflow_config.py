@@ -211,6 +211,10 @@ def _check_names(config: dict[str, Any]) -> None:
     for i, label in enumerate(labels):
         if label in labels[:i]:
             raise WorkflowConfigError(f"config study.arms[{i}].label = {label!r} is used twice; give each arm its own")
+    reference = config["study"]["reference"]
+    if reference is not None and reference not in labels:
+        raise WorkflowConfigError(f"config study.reference = {reference!r}: not an arm's label; choose one of: "
+                                  f"{', '.join(labels) or '(no arms)'}")
     for polyak in config["tau_sweep"]["polyaks"]:
         # Directory names carry two decimals (the paper's sweep); a third would silently round.
         if abs(round(polyak, 2) - polyak) > 1e-9:

@@ -162,3 +162,24 @@ rule study_table:
     localrule: True
     shell:
         "gaher analysis table-ga-study {params.arms} --out {output.md:q} --out {output.csv:q} > {log:q} 2>&1"
+
+
+rule study_tests:
+    # Each study arm against the reference arm and the original parameters, from the arms' runs tables.
+    input:
+        study_arm_tables(STUDY_TESTS_INPUTS),
+    output:
+        csv=report(res(f"{STUDY_TESTS}.csv"), caption="../report/study_tests.rst", category="Study",
+                   labels={"table": "each arm tested"}),
+        md=res(f"{STUDY_TESTS}.md"),
+    params:
+        arms=study_arm_flags(),
+        reference=study_reference(),
+    log:
+        analysis_log(STUDY_TESTS),
+    benchmark:
+        analysis_bench(STUDY_TESTS)
+    localrule: True
+    shell:
+        "gaher analysis table-study-tests {params.arms} --reference {params.reference:q} "
+        "--out {output.md:q} --out {output.csv:q} > {log:q} 2>&1"

@@ -27,7 +27,7 @@ from gaher.config import train_argv
 from gaher.layout import COMPARE_GA_RUN, COMPARE_RUN, COMPARE_SET_RUN, GA_CONFIG_BLOCKS, GA_RUN, GA_SEED_TRAINING
 from gaher.layout import COMPARE, FAMILY_TABLE_KINDS, GA_BEST_TABLE, GA_PROGRESS_TABLE, REPORT_TABLE_FORMATS
 from gaher.layout import REPORT_TABLES, TABLE_EPOCHS, TABLE_PAIRED, TABLE_PARAMS, TABLE_SEARCH, TABLES
-from gaher.layout import STUDY, STUDY_FIGURE_INPUTS, STUDY_TABLE_INPUTS
+from gaher.layout import STUDY, STUDY_FIGURE_INPUTS, STUDY_TABLE_INPUTS, STUDY_TESTS, STUDY_TESTS_INPUTS
 from gaher.layout import GA_ASSESSED_FILE, GA_BEST_FILE, GA_CONFIG_FILE, GA_POPULATION_FILE, family_table
 from gaher.layout import GA_TRAINING, RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN
 from gaher.layout import ga_assessed_file, ga_individual_dirs, ga_population_file, ga_seed_training_dir
@@ -425,6 +425,12 @@ def study_arm_flags():
                     for arm in config["study"]["arms"])
 
 
+def study_reference():
+    """The arm the others are tested against: study.reference, or the first arm ("" without arms)."""
+    arms = config["study"]["arms"]
+    return config["study"]["reference"] or (arms[0]["label"] if arms else "")
+
+
 # ---------------------------------------------------------------- the default target
 
 
@@ -434,6 +440,7 @@ def default_targets(wildcards):
     targets = []
     if config["study"]["arms"]:
         targets += [res(f"{STUDY}.{ext}") for ext in ("csv", "md", "png", "pdf")]
+        targets += [res(f"{STUDY_TESTS}.{ext}") for ext in ("csv", "md")]
     if not report_parts():
         return targets  # a study config alone: no run of its own, so no empty tables, figures or report
     for family in RUN_FAMILIES:

@@ -243,6 +243,10 @@ properties:
     default: {}
     additionalProperties: false
     properties:
+      reference:
+        type: ["null", string]
+        default: null
+        description: "the label of the arm every other is tested against (study_tests; null = the first arm)"
       arms:
         type: array
         default: []

@@ -141,6 +141,24 @@ def _table_ga_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def _table_study_tests(args: argparse.Namespace) -> int:
+    arms = [(label, experiment, tables.read_table(tables_dir / layout.STUDY_TESTS_INPUTS[0]))
+            for label, experiment, tables_dir in _study_arms(args.arm)]
+    labels = [label for label, _, _ in arms]
+    if args.reference not in labels:
+        raise LogError(f"--reference {args.reference!r}: not an arm; choose one of: {', '.join(labels)}")
+
+    def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
+        return tables.study_tests_display(frame)
+
+    try:
+        table = tables.study_tests(arms, args.reference)
+    except ValueError as err:
+        raise LogError(str(err)) from None
+    _write_table(table, display, args.out)
+    return 0
+
+
 def _check_figure_paths(paths: list[Path]) -> None:
     for path in paths:
         if path.suffix not in (".pdf", ".png"):
@@ -266,6 +284,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="LABEL=RESULTS_DIR:EXPERIMENT, e.g. race=results/ga_study/race:all (once per arm)")
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_ga_study)
+
+    p = sub.add_parser("table-study-tests", help="each arm of a study against its reference arm (exact permutation "
+                       "test over GA runs) and the original parameters (exact sign-flip test over held-out seeds)")
+    p.add_argument("--arm", required=True, action="append", help="as table-ga-study's")
+    p.add_argument("--reference", required=True, help="the LABEL of the arm the others are tested against")
+    p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
+    p.set_defaults(func=_table_study_tests)
 
     p = sub.add_parser("plot-ga-study", help="a GA study's arms: env steps spent per GA run, the bests held out")
     p.add_argument("--arm", required=True, action="append", help="as table-ga-study's")

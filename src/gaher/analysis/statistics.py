@@ -11,6 +11,8 @@ from __future__ import annotations
 import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import combinations
+from math import comb
 
 import numpy as np
 import pandas as pd
@@ -116,8 +118,6 @@ def median_interval(epochs_to_threshold: Sequence[float], confidence: float = 0.
     """The median and its order-statistic interval [x_(j), x_(n+1-j)], j the largest with
     P(Binomial(n, 1/2) < j) <= (1 - confidence) / 2; for n < 6 no j qualifies at 95%, and the
     interval is the range [x_(1), x_(n)] with its coverage 1 - 2^(1-n) stated."""
-    from math import comb
-
     x = np.sort(np.where(np.isnan(np.asarray(epochs_to_threshold, dtype=float)), np.inf,
                          np.asarray(epochs_to_threshold, dtype=float)))
     n = int(x.size)
@@ -165,3 +165,39 @@ def paired_permutation_test(a: Sequence[float], b: Sequence[float], censored_at:
     observed = abs(float(d.mean()))
     p = float(np.mean(means >= observed - 1e-12))
     return PairedTest(n, float(d.mean()), int((d > 0).sum()), int((d < 0).sum()), p)
+
+
+@dataclass(frozen=True)
+class TwoSampleTest:
+    """An exact two-sample permutation test of mean(a) - mean(b) (two-sided)."""
+
+    n_a: int
+    n_b: int
+    mean_difference: float
+    p_value: float
+
+
+def two_sample_permutation_test(a: Sequence[float], b: Sequence[float]) -> TwoSampleTest:
+    """Exact two-sided test that ``a`` and ``b`` come from one distribution: every split of the pooled
+    values into groups of their sizes (C(n_a + n_b, n_a) of them); p is the share whose |mean
+    difference| is at least the observed one. Unpaired: for units that share nothing, such as the
+    search runs of two tuners (5 vs 5 gives 252 splits, so p >= 1/126)."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if np.isnan(x).any() or np.isnan(y).any():
+        raise ValueError("the two-sample test takes counted values, not NaN (count a never-reached run first)")
+    n_a, n_b = int(x.size), int(y.size)
+    if n_a == 0 or n_b == 0:
+        return TwoSampleTest(n_a, n_b, float("nan"), float("nan"))
+    if comb(n_a + n_b, n_a) > 200_000:
+        raise ValueError(f"the exact test enumerates C({n_a + n_b}, {n_a}) splits; too many")
+    pooled = np.concatenate([x, y])
+    total = pooled.sum()
+    observed = abs(float(x.mean() - y.mean()))
+    extreme = 0
+    splits = 0
+    for chosen in combinations(range(n_a + n_b), n_a):
+        first = pooled[list(chosen)].sum()
+        diff = first / n_a - (total - first) / n_b
+        extreme += abs(diff) >= observed - 1e-12
+        splits += 1
+    return TwoSampleTest(n_a, n_b, float(x.mean() - y.mean()), extreme / splits)

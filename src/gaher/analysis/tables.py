@@ -14,7 +14,12 @@ import pandas as pd
 
 from gaher.analysis.formatting import NA, fmt_interval, fmt_number, fmt_steps, fmt_steps_interval, tex_escape
 from gaher.analysis.logs import with_int_columns
-from gaher.analysis.statistics import median_interval, paired_permutation_test, threshold_intervals
+from gaher.analysis.statistics import (
+    median_interval,
+    paired_permutation_test,
+    threshold_intervals,
+    two_sample_permutation_test,
+)
 from gaher.atomic import write_text_atomic
 from gaher.config import SEARCHED_PARAMS
 from gaher.layout import ALL_SIX, POLYAK_GAMMA, RANDOM_SEARCH
@@ -220,6 +225,80 @@ def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd
             **{column: held_out[column].iloc[0] for column in _HELD_OUT_COLUMNS},
         })
     return pd.DataFrame(rows, columns=GA_STUDY_COLUMNS)
+
+
+STUDY_TESTS_COLUMNS = ["arm", "experiment", "task", "ga_runs", "seeds", "max_epochs", "epochs_mean", "epochs_min",
+                       "epochs_max", "reference", "reference_difference", "reference_p", "original_difference",
+                       "original_faster", "original_slower", "original_p"]
+STUDY_TESTS_DISPLAY_COLUMNS = ["Arm", "GA runs x held-out seeds", "Held-out epochs per GA run: mean [min, max]",
+                               "vs the reference arm: difference, p (exact, runs)",
+                               "vs original: original - arm, faster / slower seeds, p (exact, paired over seeds)"]
+
+
+def study_tests(arms: Sequence[tuple[str, str, pd.DataFrame]], reference: str) -> pd.DataFrame:
+    """Each arm of a study tested against the reference arm and against the original parameters,
+    from each arm's runs_compare table: (label, experiment, runs) in, one row per arm out.
+
+    A held-out run counts its epochs to the threshold, or max_epochs + 1 where it never reached it
+    (the least it could be). Against the reference arm, the unit is the GA run (its best's mean over
+    the held-out seeds): an exact two-sample permutation test of the arms' means over their GA runs.
+    Against the original, the unit is the seed: per seed, the arm's mean over its GA runs' bests
+    against the original's run, an exact paired sign-flip test. Every arm must share the held-out seeds.
+    """
+    counted: dict[str, pd.DataFrame] = {}
+    originals: dict[str, pd.Series] = {}
+    for label, experiment, runs in arms:
+        bests = runs[runs["method"] == experiment]
+        original = runs[runs["method"] == ORIGINAL]
+        if bests.empty or original.empty:
+            raise ValueError(f"arm {label!r}: its runs table holds no held-out runs of experiment "
+                             f"{experiment!r} and of the original parameters")
+        cap = int(max(bests["max_epochs"].max(), original["max_epochs"].max()))
+        value = bests["epochs_to_threshold"].astype(float).fillna(cap + 1)
+        counted[label] = bests.assign(counted=value).pivot_table(index="ga_seed", columns="seed", values="counted")
+        originals[label] = original.set_index("seed")["epochs_to_threshold"].astype(float).fillna(cap + 1)
+    seeds = {label: tuple(frame.columns) for label, frame in counted.items()}
+    if len(set(seeds.values())) != 1 or counted[reference].isna().to_numpy().any():
+        raise ValueError(f"the arms' held-out seeds differ: {seeds}; a test needs the same seeds for every best")
+    ref_runs = counted[reference].mean(axis=1).to_numpy()
+    rows = []
+    for label, experiment, runs in arms:
+        per_run = counted[label].mean(axis=1).to_numpy()
+        per_seed = counted[label].mean(axis=0)
+        cap = int(runs["max_epochs"].max())
+        against = two_sample_permutation_test(per_run, ref_runs) if label != reference else None
+        paired = paired_permutation_test(originals[label].loc[per_seed.index].to_numpy(), per_seed.to_numpy(),
+                                         censored_at=cap + 1)
+        rows.append({
+            "arm": label, "experiment": experiment, "task": ";".join(sorted(runs["task"].unique())),
+            "ga_runs": len(per_run), "seeds": len(per_seed), "max_epochs": cap,
+            "epochs_mean": float(per_run.mean()), "epochs_min": float(per_run.min()),
+            "epochs_max": float(per_run.max()), "reference": reference,
+            "reference_difference": against.mean_difference if against else np.nan,
+            "reference_p": against.p_value if against else np.nan,
+            "original_difference": paired.mean_difference, "original_faster": paired.faster,
+            "original_slower": paired.slower, "original_p": paired.p_value,
+        })
+    return pd.DataFrame(rows, columns=STUDY_TESTS_COLUMNS)
+
+
+def study_tests_display(table: pd.DataFrame) -> pd.DataFrame:
+    reference_runs = dict(zip(table["arm"], table["ga_runs"], strict=True))
+    rows = []
+    for rec in table.itertuples(index=False):
+        vs_reference = f"(the reference, {rec.arm})" if pd.isna(rec.reference_p) else \
+            f"{fmt_number(rec.reference_difference, 2)}, p = {fmt_number(rec.reference_p, 3)} " \
+            f"(n = {rec.ga_runs} vs {reference_runs[rec.reference]})"
+        rows.append({
+            "Arm": rec.arm, "GA runs x held-out seeds": f"{rec.ga_runs} x {rec.seeds}",
+            "Held-out epochs per GA run: mean [min, max]": fmt_interval(rec.epochs_mean, rec.epochs_min,
+                                                                        rec.epochs_max, 2),
+            "vs the reference arm: difference, p (exact, runs)": vs_reference,
+            "vs original: original - arm, faster / slower seeds, p (exact, paired over seeds)":
+                f"{fmt_number(rec.original_difference, 2)}, {rec.original_faster} / {rec.original_slower}, "
+                f"p = {fmt_number(rec.original_p, 3)} (n = {rec.seeds})",
+        })
+    return pd.DataFrame(rows, columns=STUDY_TESTS_DISPLAY_COLUMNS)
 
 
 def ga_study_spent(arms: Sequence[tuple[str, str, pd.DataFrame]]) -> pd.DataFrame:
