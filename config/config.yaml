@@ -42,13 +42,11 @@ ga:
   train_seed: 0
   bounds: {}
   fixed: {}
-  # Racing (race_factor), the finer fitness (fitness: env_steps, fine_test_cycles) and random
-  # search (the random_search block) are ours, and this default uses none of them: it runs the
-  # paper's GA, so that its figures are the paper's procedure at a small scale and its committed
-  # results/reference stays reproducible. The GA study (config/ga_study/, docs/ga.md) found
-  # none worth switching on at small scale: racing saved 17% of the env steps, the finer fitness
-  # changed no selection at 2.3 times the wall time, and random search (the control) found at
-  # least as much as the GA.
+  # Racing (race_factor), the finer fitness (fitness: env_steps, fine_test_cycles), training
+  # seeds (train_seeds), TPE (scheme: tpe) and random search (the random_search block) are ours,
+  # and this default uses none of them: it runs the paper's GA, so that its figures are the
+  # paper's procedure at a small scale and its committed results/reference stays reproducible.
+  # What the GA study found of them is in docs/ga.md and results/ga_study/.
   train:
     # The fitness only needs the first epoch at stop_at; a never-converging individual costs
     # at most this many epochs (fitness resolution 1/1 .. 1/5).
@@ -75,8 +73,8 @@ ga_all:
   runs:
     - {task: FetchReach-v4, ga_seeds: [0]}
   ga:
-    # Most random learning rates in [0, 1] never learn within 5 epochs; a population of 6
-    # would then see fitness 0 only. The paper searched [0, 1].
+    # Learning rates searched in [0, 0.01], not the paper's [0, 1]: in [0, 1] almost no candidate learns
+    # (docs/ga.md, "First, at the paper's learning rates: no arm can learn").
     bounds:
       q_lr: [0.0, 0.01]
       pi_lr: [0.0, 0.01]
