@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -138,6 +139,18 @@ def test_load_runs_refuses_a_run_json_that_disagrees_with_its_progress(compare_r
     record["epochs_to_threshold"] = 2
     compare_runs[0].write_text(json.dumps(record))
     with pytest.raises(logs.LogError, match=r"run\.json says 2"):
+        logs.load_runs(compare_runs, logs.COMPARE)
+
+
+@pytest.mark.parametrize(("field", "value", "named"), [
+    ("seed", 7, "seed = 1"), ("task", "FetchSlide-v4", f"task = {TASK!r}"), ("polyak", 0.9, "polyak = 0.95")])
+def test_load_runs_refuses_a_run_json_that_another_directory_names(compare_runs, field, value, named):
+    """A run's label comes from its directory; its run.json's config must hold what the directory
+    names (the task, the seed, a named parameter set's values), or the run is refused."""
+    record = json.loads(compare_runs[0].read_text())
+    record["config"][field] = value
+    compare_runs[0].write_text(json.dumps(record))
+    with pytest.raises(logs.LogError, match=re.escape(f"its directory names {named}")):
         logs.load_runs(compare_runs, logs.COMPARE)
 
 

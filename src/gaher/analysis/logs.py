@@ -2,7 +2,8 @@
 
 The analysis's one reader of the raw logs; the layout itself is gaher.layout's and the records'
 formats gaher.records'. Where a run came from (its experiment variant, its GA run) is read from its
-place in the layout; what it trained (task, seed, parameters) from its own run.json.
+place in the layout; what it trained (task, seed, parameters) from its own run.json, which must
+hold what the place names (the task, the seed, the polyak value or named parameter set).
 """
 
 from __future__ import annotations
@@ -104,6 +105,20 @@ def _read_progress(directory: Path, epochs_run: int) -> pd.DataFrame:
     return frame.rename(columns={TEST_SUCCESS: "success"})
 
 
+def _check_directory_agrees(directory: Path, where: dict[str, str], config: dict[str, Any], variant: str) -> None:
+    """The run's directory (task, seed, polyak or parameter set) names what its run.json's config holds:
+    a run copied or renamed into another run's place is refused, not read under the wrong label."""
+    expected: dict[str, Any] = {"task": where["task"], "seed": int(where["seed"])}
+    if "polyak" in where:
+        expected["polyak"] = float(where["polyak"])
+    expected.update(PARAM_SETS.get(variant, {}))
+    for name, value in expected.items():
+        held = config.get(name)
+        same = held == value if name != "polyak" or "polyak" not in where else round(float(held), 2) == value
+        if not same:
+            raise LogError(f"{directory}: its directory names {name} = {value!r}, its run.json's config holds {held!r}")
+
+
 def _run_row(directory: Path, family: str) -> tuple[dict[str, Any], pd.DataFrame]:
     try:
         run = RunRecord.read(directory)
@@ -117,6 +132,7 @@ def _run_row(directory: Path, family: str) -> tuple[dict[str, Any], pd.DataFrame
     except layout.LayoutError as err:
         raise LogError(str(err)) from None
     variant = where.get("variant", f"polyak{where.get('polyak')}")
+    _check_directory_agrees(directory, where, config, variant)
     method, ga_seed = parse_variant(variant) if family == COMPARE else (TAU_SWEEP, None)
     progress = _read_progress(directory, run.epochs_run)
     stop_at = float(run.stop_at)
