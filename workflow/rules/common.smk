@@ -42,9 +42,6 @@ from gaher.workflow_config import WorkflowConfigError, compare_settings, plan_wo
 R = config["results_dir"].rstrip("/")
 ANALYSIS = config["analysis"]
 
-# experiment wildcard -> its config block (gaher.layout).
-GA_EXPERIMENTS = dict(GA_CONFIG_BLOCKS)
-
 # Output path patterns: gaher.layout (GA_RUN, TAU_SWEEP_RUN, COMPARE_*_RUN), relative to R; logs and
 # benchmarks mirror them under R/logs, R/benchmarks.
 
@@ -70,7 +67,7 @@ def stem(file_name):
 
 
 WILDCARD_CONSTRAINTS = {
-    "experiment": "|".join(GA_EXPERIMENTS),
+    "experiment": "|".join(GA_CONFIG_BLOCKS),
     "task": r"[A-Za-z][A-Za-z0-9]*-v\d+",
     "ga_seed": r"\d+",
     "seed": r"\d+",
@@ -124,7 +121,7 @@ def _ga_key(experiment, task, ga_seed):
     key = (experiment, task, int(ga_seed))
     if key not in GA_CONFIGS:
         raise WorkflowConfigError(f"GA run {experiment} {task} ga{ga_seed} is not in the config "
-                                  f"({GA_EXPERIMENTS.get(experiment, experiment)}.runs, enabled)")
+                                  f"({GA_CONFIG_BLOCKS.get(experiment, experiment)}.runs, enabled)")
     return key
 
 
@@ -330,8 +327,9 @@ def analysis_bench(rel):
     return bench_of(f"analysis/{rel}")
 
 
-def ga_runs_all():
-    return [(experiment, task, seed) for experiment in GA_EXPERIMENTS for task, seed in ga_runs(experiment)]
+def every_ga_run():
+    """(experiment, task, ga_seed) of every GA run of every enabled experiment (random search included)."""
+    return [(experiment, task, seed) for experiment in GA_CONFIG_BLOCKS for task, seed in ga_runs(experiment)]
 
 
 def family_runs(family):
@@ -351,11 +349,11 @@ def family_progress_files(wildcards):
 
 
 def all_ga_assessed(wildcards):
-    return [path for run in ga_runs_all() for path in ga_assessed_files(*run)]
+    return [path for run in every_ga_run() for path in ga_assessed_files(*run)]
 
 
 def all_ga_best(wildcards):
-    return [ga_best_file(*run) for run in ga_runs_all()]
+    return [ga_best_file(*run) for run in every_ga_run()]
 
 
 def figure_summary(wildcards):
@@ -379,7 +377,7 @@ def report_parts():
         "polyak_gamma": compared and bool(ga_runs(POLYAK_GAMMA)),
         "all_params": compared and bool(ga_runs(ALL_SIX)),
         "compare": compared,
-        "search": bool(ga_runs_all()),
+        "search": bool(every_ga_run()),
     }
     return [part for part in REPORT_PARTS if has[part]]
 
@@ -447,7 +445,7 @@ def default_targets(wildcards):
         runs = family_runs(family)
         targets += runs + [str(Path(path).with_name(PROGRESS_CSV)) for path in runs]
         targets += [res(TABLES, family_table(kind, family)) for kind in FAMILY_TABLE_KINDS]
-    for run in ga_runs_all():
+    for run in every_ga_run():
         targets += [ga_config_file(*run), *ga_population_files(*run), *ga_run_files(*run),
                     *ga_assessed_files(*run), ga_best_file(*run)]
     targets += [res(TABLES, GA_PROGRESS_TABLE), res(TABLES, GA_BEST_TABLE)]
@@ -468,7 +466,7 @@ def default_targets(wildcards):
 def _damaged_runs():
     """(run.json, problem) of each finished training of the DAG whose files disagree."""
     runs = [path for family in RUN_FAMILIES for path in family_runs(family)]
-    runs += [path for run in ga_runs_all() for path in ga_run_files(*run)]
+    runs += [path for run in every_ga_run() for path in ga_run_files(*run)]
     damaged = []
     for path in runs:
         try:
