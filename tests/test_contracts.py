@@ -101,3 +101,10 @@ def test_the_scan_finds_a_copy(tmp_path, monkeypatch):
     (tmp_path / "x.smk").write_text('rule a:\n    output:\n        res("tables/ga_best.csv"),\n')
     assert _copies("best.json", "layout.py") == ["gaher/mine.py:2"]
     assert _copies("ga_best.csv", "layout.py") == ["x.smk:3"]
+
+
+def test_the_readme_layout_names_every_module_of_the_package():
+    layout_block = (REPO / "README.md").read_text().split("## Layout", 1)[1].split("```", 2)[1]
+    modules = {p.stem for p in SRC.rglob("*.py") if p.stem not in ("__init__", "__main__")}
+    missing = sorted(m for m in modules if not re.search(rf"\b{m}\b", layout_block))
+    assert missing == [], f"README's layout does not name: {missing}"
