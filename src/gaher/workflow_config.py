@@ -227,6 +227,7 @@ def plan_workflow(config: dict[str, Any]) -> WorkflowPlan:
     ``config`` is the merged config with the schema's defaults filled (Snakemake's validate())."""
     _check_names(config)
     plan = WorkflowPlan()
+    trained_on: dict[GARunKey, list[int]] = {}  # each GA run's training seeds, for the held-out check
     for experiment, block in GA_CONFIG_BLOCKS.items():
         seen = set()
         for i, run in enumerate(config[block]["runs"]):
@@ -253,19 +254,20 @@ def plan_workflow(config: dict[str, Any]) -> WorkflowPlan:
             plan.ga_configs[key] = cfg
             plan.ga_evaluations[key] = [evaluations_in_generation(full, g) for g in range(full["generations"])]
             plan.ga_train_seeds[key] = full.get("train_seeds")
+            trained_on[key] = train_seeds(full)
     if config["compare"]["enabled"]:
-        _check_held_out_seeds(config, plan)
+        _check_held_out_seeds(config, trained_on)
     return plan
 
 
-def _check_held_out_seeds(config: dict[str, Any], plan: WorkflowPlan) -> None:
+def _check_held_out_seeds(config: dict[str, Any], trained_on: dict[GARunKey, list[int]]) -> None:
     """The comparison's seeds must miss every seed a GA run (random search included) trained on."""
     compare = config["compare"]
     seed_fields = [("compare.seeds", compare["seeds"])] + [
         (f"compare.per_task.{t}.seeds", o["seeds"]) for t, o in compare["per_task"].items() if "seeds" in o]
-    for (experiment, _task, _ga_seed), cfg in plan.ga_configs.items():
+    for (experiment, _task, _ga_seed), run_seeds in trained_on.items():
         for name, seeds in seed_fields:
-            for seed in train_seeds(load_ga_config(cfg)):
+            for seed in run_seeds:
                 if seed in seeds:
                     raise WorkflowConfigError(
                         f"config {name} and {_train_seed_field(config, experiment)} must be disjoint: seed {seed} "
