@@ -1,7 +1,7 @@
 """A synthetic tree of raw logs, laid out exactly where the workflow's input functions look.
 
 The paths come from the workflow itself: a throw-away Snakefile includes workflow/rules/common.smk
-with the given config files and dumps what tau_sweep_runs(), ga_runs(), ga_assessed_files(),
+with the given config files and dumps what tau_sweep_runs(), every_ga_run(), ga_assessed_files(),
 ga_best_file() and compare_runs() return. GA runs are real GA files (gaher.ga.run_synthetic with
 each run's own GA config); run directories hold a progress.csv of a made-up, deterministic curve and
 a run.json that agrees with it. Used by the tests only; never written under results/.
@@ -39,7 +39,7 @@ import json
 
 _ga = [[e, t, s, GA_CONFIGS[(e, t, s)], ga_assessed_files(e, t, s), ga_best_file(e, t, s),
         ga_config_file(e, t, s), ga_population_files(e, t, s), ga_run_files(e, t, s)]
-       for e in GA_EXPERIMENTS for t, s in ga_runs(e)]
+       for e, t, s in every_ga_run()]
 _compare = [[t, p] for t in compare_tasks() for p in compare_runs(t)]
 with open({out!r}, "w") as _f:
     json.dump({{"results_dir": R, "tau_sweep": tau_sweep_runs(), "ga": _ga, "compare": _compare,
