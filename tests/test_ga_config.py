@@ -40,7 +40,7 @@ def test_subset_fills_fixed_values_and_bounds(tmp_path):
 @pytest.mark.parametrize(("override", "message"), [
     ({"population_size": 1}, "population_size = 1 must be an integer >= 2"),
     ({"population_size": 2.5}, "population_size"),
-    ({"generations": 0}, "generations = 0 must be an integer >= 1"),
+    ({"generations": 0}, "generations = 0 must be an integer in [1, 1000)"),
     ({"searched": []}, "searched = [] must be a non-empty list"),
     ({"searched": ["tau"]}, "searched: unknown parameter(s) ['tau']"),
     ({"searched": ["gamma", "gamma"]}, "lists a parameter twice"),
@@ -62,6 +62,21 @@ def test_subset_fills_fixed_values_and_bounds(tmp_path):
     ({"pairs": 0}, "pairs = 0 must be an integer >= 1"),
     ({"train": {"gamma": 0.9}}, "train: gamma may not be set here"),
     ({"populaton_size": 10}, "unknown GA config field(s): populaton_size"),
+    ({"operators": {"selection": {"name": "roulette"}}},
+     "operators.selection.name = 'roulette' must be one of: linear_ranking, tournament"),
+    ({"operators": {"selection": "tournament"}}, "operators.selection = 'tournament' must be a mapping"),
+    ({"operators": {"breeding": {"name": "flip"}}}, "operators = {'breeding'"),
+    ({"operators": {"selection": {"name": "tournament", "size": 0}}},
+     "operators.selection.size = 0 must be an integer >= 1"),
+    ({"operators": {"selection": {"name": "tournament", "size": 2.5}}}, "operators.selection.size = 2.5"),
+    ({"operators": {"selection": {"name": "tournament", "pressure": 1.2}}},
+     "operators.selection: tournament has no parameter pressure; it takes: size"),
+    ({"operators": {"mutation": {"name": "flip", "rate": 1.5}}},
+     "operators.mutation.rate = 1.5 must be a number in [0, 1]"),
+    ({"operators": {"selection": {"name": "tournament"}}, "selection_pressure": 1.8},
+     "selection_pressure sets the paper's linear_ranking selection; with operators.selection"),
+    ({"operators": {"selection": {"name": "tournament"}}, "scheme": "random"},
+     "operators apply to the generational and steady_state schemes, not random"),
 ])
 def test_invalid_fields_are_named(override, message):
     with pytest.raises(GAConfigError) as err:
@@ -80,3 +95,16 @@ def test_file_errors_name_the_file(tmp_path):
     broken.write_text("{")
     with pytest.raises(GAConfigError, match="not valid JSON"):
         load_ga_config(broken)
+
+
+def test_operators_left_out_stay_out_and_given_ones_get_their_defaults():
+    from gaher.ga.config import operator_choice
+
+    plain = load_ga_config({})
+    assert "operators" not in plain  # the GA files of runs without the option stay byte-identical
+    assert operator_choice(plain, "selection") == ("linear_ranking", {"pressure": 1.5})
+    tournament = load_ga_config({"operators": {"selection": {"name": "tournament"}}, "mutation_rate": 0.1})
+    assert tournament["operators"] == {"selection": {"name": "tournament", "size": 3}}
+    assert operator_choice(tournament, "selection") == ("tournament", {"size": 3})
+    assert operator_choice(tournament, "mutation") == ("flip", {"rate": 0.1})
+    assert load_ga_config(tournament) == tournament  # idempotent

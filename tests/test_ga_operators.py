@@ -25,14 +25,14 @@ def bits(*values: int) -> np.ndarray:
 
 def test_uniform_crossover_swaps_exactly_the_bits_whose_draw_is_below_half():
     zeros, ones = bits(0, 0, 0, 0, 0, 0, 0, 0), bits(1, 1, 1, 1, 1, 1, 1, 1)
-    child1, child2 = ops.uniform_crossover(zeros, ones, rng(1))
+    child1, child2 = ops.uniform_crossover(zeros, ones, rng(1), swap_prob=0.5)
     np.testing.assert_array_equal(child1, bits(0, 0, 1, 0, 1, 1, 0, 1))
     np.testing.assert_array_equal(child2, bits(1, 1, 0, 1, 0, 0, 1, 0))
 
 
 def test_uniform_crossover_exact_children_of_mixed_parents():
     p1, p2 = bits(1, 0, 1, 1, 0, 0, 1, 0), bits(0, 1, 1, 0, 1, 0, 0, 1)
-    child1, child2 = ops.uniform_crossover(p1, p2, rng(1))
+    child1, child2 = ops.uniform_crossover(p1, p2, rng(1), swap_prob=0.5)
     np.testing.assert_array_equal(child1, bits(1, 0, 1, 1, 1, 0, 1, 1))
     np.testing.assert_array_equal(child2, bits(0, 1, 1, 0, 0, 0, 0, 0))
     np.testing.assert_array_equal(p1, bits(1, 0, 1, 1, 0, 0, 1, 0))  # inputs untouched
@@ -131,3 +131,39 @@ def test_ranking_selection_frequencies_match_the_formula(fitness, pressure):
     # ... and the test has the power to tell the ranking from uniform selection.
     uniform = np.full(len(fitness), draws / len(fitness))
     assert chisquare(observed, uniform).pvalue < 1e-6
+
+
+# --- tournament selection and the registry --------------------------------------------------
+
+def test_tournament_returns_the_fittest_of_each_drawn_group():
+    fitness = np.array([0.5, 0.1, 0.9, 0.3, 0.7])
+    aspirants = rng(4).integers(0, 5, size=(6, 3))  # the operator's one draw, replayed
+    expected = [max(row, key=lambda i: fitness[i]) for row in aspirants]
+    np.testing.assert_array_equal(ops.select_tournament(fitness, 6, rng(4), size=3), expected)
+    # A tournament of one is uniform selection; one of many (with replacement) almost always the best.
+    assert set(ops.select_tournament(fitness, 200, rng(5), size=1)) == {0, 1, 2, 3, 4}
+    assert (ops.select_tournament(fitness, 200, rng(6), size=50) == 2).all()
+
+
+def test_tournament_ties_win_by_draw_not_by_slot():
+    picks = ops.select_tournament(np.zeros(4), 4000, rng(8), size=3)
+    counts = np.bincount(picks, minlength=4)
+    assert chisquare(counts).pvalue > 1e-3, counts
+
+
+def test_every_registered_operator_takes_exactly_its_declared_parameters():
+    """A registry entry whose declared parameters miss or add to its function's keywords would be
+    refused or passed through wrongly at breeding time; calling each with its defaults finds it."""
+    genome = bits(1, 0, 1, 1, 0, 0, 1, 0)
+    for kind, operators in ops.REGISTRY.items():
+        for name, op in operators.items():
+            params = {p: spec.default for p, spec in op.params.items()}
+            if kind == "selection":
+                out = op.function(np.array([0.2, 0.4, 0.1]), 5, rng(0), **params)
+                assert out.shape == (5,) and set(out) <= {0, 1, 2}, name
+            elif kind == "crossover":
+                assert len(op.function(genome, 1 - genome, rng(0), **params)) == 2, name
+            else:
+                assert op.function(genome, rng(0), **params).shape == genome.shape, name
+            for spec in op.params.values():
+                assert spec.admits(spec.default), (kind, name)

@@ -202,3 +202,19 @@ def test_a_stream_of_its_own_shares_no_draw_with_the_ga_of_the_same_seed():
 ])
 def test_planned_trainings_leave_out_the_elites_the_cache_serves(changes, trainings):
     assert planned_trainings(_polyak_gamma(**changes)) == trainings
+
+
+def test_the_config_alone_chooses_the_selection_operator():
+    """operators.selection: tournament changes who breeds and nothing else: the same generation 0,
+    children still from one seeded stream (same file twice), parents drawn by the tournament."""
+    cfg = {"population_size": 8, "generations": 2, "seed": 2}
+    fitness = [0.1, 0.9, 0.2, 0.3, 0.0, 0.4, 0.5, 0.6]
+    paper = assess_with(initial_population(cfg), fitness)
+    tourney_cfg = {**cfg, "operators": {"selection": {"name": "tournament", "size": 8}}}
+    tourney = assess_with(initial_population(tourney_cfg), fitness)
+    assert [i["bits"] for i in tourney["individuals"]] == [i["bits"] for i in paper["individuals"]]
+    assert dumps_json(breed(tourney)) == dumps_json(breed(tourney))
+    # Eight aspirants of eight, with replacement: the best (g000-i01) wins most tournaments.
+    parents = [p for ind in breed(tourney)["individuals"] for p in ind["parents"]]
+    assert parents.count("g000-i01") > len(parents) / 2 > [p for ind in breed(paper)["individuals"]
+                                                           for p in ind["parents"]].count("g000-i01")

@@ -65,6 +65,42 @@ def test_the_schema_train_settings_are_trainconfig_fields_with_its_defaults():
     assert set(fields) - set(settings) == per_run | fixed
 
 
+def test_the_schema_ga_settings_are_ga_config_fields_with_its_defaults_and_ranges():
+    """Each GA field the schema exposes is a field of gaher.ga.config with the same default, choices
+    and bounds: a value the schema admits at a bound the GA config admits too, and one past it not."""
+    import yaml
+
+    from gaher.ga import GAConfigError, load_ga_config
+    from gaher.ga.config import DEFAULTS, OPTIONS
+
+    schema = yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    settings = schema["$defs"]["ga_settings"]["properties"]
+    defaults = schema["properties"]["ga"]["properties"]
+    # The workflow sets seed (ga_seeds) and searched (the experiment); synthetic is gaher ga run's only.
+    assert set(settings) == (set(DEFAULTS) | set(OPTIONS)) - {"seed", "searched", "synthetic"}
+    assert set(defaults) <= set(DEFAULTS)
+    for name, spec in defaults.items():
+        assert spec["default"] == DEFAULTS[name], name
+    base = {"train": {"epochs": 5}}  # what race_factor and train_seeds need
+    for name, spec in settings.items():
+        for value in spec.get("enum", []):
+            extra = {"fine_test_cycles": 2} if value == "env_steps" else {}
+            extra |= {"train_seeds": [1]} if value == "mean_epochs" else {}
+            extra |= {"train_seed": 0} if name == "train_seeds" else {}
+            load_ga_config({**base, name: value, **extra})
+        for bound, step in (("minimum", -1), ("maximum", 1)):
+            if bound not in spec:
+                continue
+            integer = "integer" in spec["type"]
+            edge, past = spec[bound], spec[bound] + step * (1 if integer else 1e-6)
+            extra = {"fitness": "env_steps"} if name == "fine_test_cycles" else {}
+            if name == "train_seeds":
+                continue  # its bound is on the items; checked by the GA config's own tests
+            load_ga_config({**base, **extra, name: edge})
+            with pytest.raises(GAConfigError, match=name):
+                load_ga_config({**base, **extra, name: past})
+
+
 def test_the_interruption_docs_say_what_to_do_after_snakemake_died():
     # A kill -9, SIGHUP or OOM kill of Snakemake leaves orphaned jobs and a lock; "run the same
     # command again" alone is not enough (the cluster-path issue, fault 8).

@@ -16,6 +16,7 @@ from typing import Any
 import yaml
 
 from gaher.config import ORIGINAL_PARAMS, SEARCHED_PARAMS
+from gaher.ga.operators import REGISTRY
 from gaher.published import PAPER_TABLE1
 
 SCHEMES: tuple[str, ...] = ("generational", "steady_state", "random", "tpe")
@@ -28,6 +29,20 @@ mean_epochs: 1 / the mean epochs over ``train_seeds``, a never-reached run count
 DECODINGS: tuple[str, ...] = ("paper", "original")
 NEVER_REACHED: tuple[str, ...] = ("zero", "one_over_max")
 
+PAPER_OPERATORS: dict[str, tuple[str, str, str]] = {
+    "selection": ("linear_ranking", "pressure", "selection_pressure"),
+    "crossover": ("uniform", "swap_prob", "crossover_swap_prob"),
+    "mutation": ("flip", "rate", "mutation_rate"),
+}
+"""kind -> (the paper's operator, its parameter, the top-level field that sets it). A kind the
+``operators`` option leaves out breeds with the paper's operator."""
+
+
+def _paper_operator_default(kind: str) -> float:
+    name, param, _ = PAPER_OPERATORS[kind]
+    return REGISTRY[kind][name].params[param].default
+
+
 PAPER_GA_PARAMS: dict[str, float] = {name: found for name, (_, found) in PAPER_TABLE1.items()}
 """The paper's Table 1 GA column: the default target of the synthetic fitness."""
 
@@ -39,9 +54,9 @@ DEFAULTS: dict[str, Any] = {
     "bounds": {},  # filled per searched parameter with [0.0, 1.0]
     "fixed": {},  # filled per non-searched parameter with ORIGINAL_PARAMS
     "decoding": "paper",
-    "selection_pressure": 1.5,
-    "crossover_swap_prob": 0.5,
-    "mutation_rate": 0.1,
+    "selection_pressure": _paper_operator_default("selection"),
+    "crossover_swap_prob": _paper_operator_default("crossover"),
+    "mutation_rate": _paper_operator_default("mutation"),
     "elitism": 0,
     "pairs": 5,
     "never_reached": "zero",
@@ -66,6 +81,10 @@ OPTIONS: dict[str, Any] = {
     # A list of k training seeds: every candidate trains on each (fitness: mean_epochs), and its later
     # seeds are raced off once the earlier ones show it cannot beat the best so far (docs/ga.md).
     "train_seeds": None,
+    # {kind: {name, parameters}} for kind in selection, crossover, mutation: breed with an operator of
+    # gaher.ga.operators.REGISTRY instead of the paper's (PAPER_OPERATORS), e.g.
+    # {selection: {name: tournament, size: 3}}; parameters left out take the registry's defaults.
+    "operators": None,
 }
 """Options beyond the paper. Each is off unless given, and a config that leaves them out validates to
 exactly the fields of DEFAULTS (so the GA files of earlier runs stay byte-identical)."""
@@ -206,6 +225,58 @@ def _train_seeds(cfg: dict[str, Any]) -> None:
         raise GAConfigError("train_seeds needs train.epochs: a never-reached run counts at that cap + 1")
 
 
+def _operators(cfg: dict[str, Any]) -> None:
+    """Check the paper operators' fields and the ``operators`` option, filling its defaults."""
+    for kind, (name, param, field) in PAPER_OPERATORS.items():
+        spec = REGISTRY[kind][name].params[param]
+        if not spec.admits(cfg[field]):
+            raise GAConfigError(f"{field} = {cfg[field]!r} must be {spec.allowed()}")
+        cfg[field] = float(cfg[field])
+    given = cfg.get("operators")
+    if given is None:
+        return
+    kinds = ", ".join(REGISTRY)
+    if not isinstance(given, dict) or not given or set(given) - set(REGISTRY):
+        raise GAConfigError(f"operators = {given!r} must map some of {kinds} to {{name: ..., parameter: value}}")
+    if cfg["scheme"] not in ("generational", "steady_state"):
+        raise GAConfigError(f"operators apply to the generational and steady_state schemes, not {cfg['scheme']}")
+    chosen = {}
+    for kind in REGISTRY:
+        if kind not in given:
+            continue
+        choice = given[kind]
+        if not isinstance(choice, dict) or "name" not in choice:
+            raise GAConfigError(f"operators.{kind} = {choice!r} must be a mapping {{name: ..., parameter: value}}")
+        name = choice["name"]
+        if name not in REGISTRY[kind]:
+            raise GAConfigError(f"operators.{kind}.name = {name!r} must be one of: {', '.join(REGISTRY[kind])}")
+        params = REGISTRY[kind][name].params
+        extra = sorted(set(choice) - {"name"} - set(params))
+        if extra:
+            raise GAConfigError(f"operators.{kind}: {name} has no parameter {', '.join(extra)}; "
+                                f"it takes: {', '.join(params) or 'none'}")
+        chosen[kind] = {"name": name}
+        for param, spec in params.items():
+            value = choice.get(param, spec.default)
+            if not spec.admits(value):
+                raise GAConfigError(f"operators.{kind}.{param} = {value!r} must be {spec.allowed()}")
+            chosen[kind][param] = int(value) if spec.integer else float(value)
+        paper, _, field = PAPER_OPERATORS[kind]
+        if cfg[field] != DEFAULTS[field]:
+            raise GAConfigError(f"{field} sets the paper's {paper} {kind}; with operators.{kind}, "
+                                "give that operator's parameters there")
+    cfg["operators"] = chosen
+
+
+def operator_choice(cfg: dict[str, Any], kind: str) -> tuple[str, dict[str, Any]]:
+    """The ``kind`` operator a validated config breeds with, and its keyword parameters."""
+    chosen = (cfg.get("operators") or {}).get(kind)
+    if chosen is not None:
+        return chosen["name"], {k: v for k, v in chosen.items() if k != "name"}
+    name, param, field = PAPER_OPERATORS[kind]
+    return name, {param: cfg[field]}
+
+
 def race_factor(cfg: dict[str, Any]) -> float | None:
     return cfg.get("race_factor")
 
@@ -284,7 +355,7 @@ def validate_ga_config(raw: dict[str, Any]) -> dict[str, Any]:
     _choice_field(cfg, "decoding", DECODINGS)
     _choice_field(cfg, "never_reached", NEVER_REACHED)
     _int_field(cfg, "population_size", 2)
-    _int_field(cfg, "generations", 1)
+    _int_field(cfg, "generations", 1, 1000)  # genNNN: three digits
     _int_field(cfg, "elitism", 0, cfg["population_size"])
     _int_field(cfg, "pairs", 1)
     _int_field(cfg, "seed", 0)
@@ -292,9 +363,7 @@ def validate_ga_config(raw: dict[str, Any]) -> dict[str, Any]:
     if cfg["scheme"] != "generational" and cfg["elitism"]:
         raise GAConfigError(f"elitism applies to the generational scheme only, not {cfg['scheme']} (set elitism: 0)")
     _options(cfg)
-    _unit_field(cfg, "selection_pressure", 1.0, 2.0)
-    _unit_field(cfg, "crossover_swap_prob")
-    _unit_field(cfg, "mutation_rate")
+    _operators(cfg)
     cfg["searched"] = _searched(cfg)
     cfg["bounds"] = _bounds(cfg)
     cfg["fixed"] = _fixed(cfg)

@@ -9,15 +9,16 @@ The layout of the files is described in docs/ga.md.
 from __future__ import annotations
 
 import copy
+import functools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 import numpy as np
 
 from gaher.config import SEARCHED_PARAMS
 from gaher.ga import operators as ops
-from gaher.ga.config import race_factor, validate_ga_config
+from gaher.ga.config import operator_choice, race_factor, validate_ga_config
 from gaher.ga.encoding import Encoding, genome_from_str, genome_to_str
 from gaher.records import GA_FORMAT, RecordError, check_ga_file
 
@@ -230,14 +231,21 @@ def assess(population: dict[str, Any], outcomes: Sequence[Outcome | None]) -> di
     return data
 
 
+def _operator(cfg: dict[str, Any], kind: str) -> Callable[..., Any]:
+    """The config's ``kind`` operator (gaher.ga.operators.REGISTRY) with its parameters bound."""
+    name, params = operator_choice(cfg, kind)
+    return functools.partial(ops.REGISTRY[kind][name].function, **params)
+
+
 def breed(assessed: dict[str, Any]) -> dict[str, Any]:
     """The next generation's file, bred from the assessed population.
 
     generational: ``elitism`` best members copied unchanged (origin 'elite'), the rest
     children. steady_state: ``2 * pairs`` children, and ``members`` = the current population
-    they will compete against at the next assess. Children: linear ranking selection of all
-    parents at once (``2 * ceil(children / 2)`` draws), then per pair uniform crossover,
-    flip mutation of child 1, of child 2; an odd last child is dropped.
+    they will compete against at the next assess. Children: selection of all parents at once
+    (``2 * ceil(children / 2)`` draws), then per pair crossover, mutation of child 1, of child 2;
+    an odd last child is dropped. The operators are the paper's (linear ranking, uniform, flip)
+    unless the config's ``operators`` names others.
     """
     data = check_file(assessed, "assessed", "the assessed population")
     cfg = validate_ga_config(data["config"])
@@ -270,12 +278,13 @@ def breed(assessed: dict[str, Any]) -> dict[str, Any]:
     else:
         n_children = 2 * cfg["pairs"]
     n_pairs = -(-n_children // 2)
-    parents = ops.select_linear_ranking(fitness, 2 * n_pairs, rng, pressure=cfg["selection_pressure"])
+    select, crossover, mutate = (_operator(cfg, kind) for kind in ("selection", "crossover", "mutation"))
+    parents = select(fitness, 2 * n_pairs, rng)
     children: list[tuple[np.ndarray, list[str]]] = []
     for a, b in zip(parents[0::2], parents[1::2], strict=True):
-        pair = ops.uniform_crossover(genomes[a], genomes[b], rng, swap_prob=cfg["crossover_swap_prob"])
+        pair = crossover(genomes[a], genomes[b], rng)
         ids = [members[a]["id"], members[b]["id"]]
-        children.extend((ops.flip_mutation(child, rng, rate=cfg["mutation_rate"]), ids) for child in pair)
+        children.extend((mutate(child, rng), ids) for child in pair)
     for genome, ids in children[:n_children]:
         individuals.append(_individual(cfg, encoding, generation, len(individuals), genome,
                                        "crossover+mutation", ids))
