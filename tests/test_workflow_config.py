@@ -101,6 +101,44 @@ def test_the_schema_ga_settings_are_ga_config_fields_with_its_defaults_and_range
                 load_ga_config({**base, **extra, name: past})
 
 
+def _leaves(tree: dict, prefix: str = "") -> dict[str, object]:
+    """{'train.epochs': 8, ...}: every non-mapping (or empty-mapping) value by its dotted path."""
+    out: dict[str, object] = {}
+    for key, value in tree.items():
+        path = f"{prefix}{key}"
+        out.update(_leaves(value, f"{path}.") if isinstance(value, dict) and value else {path: value})
+    return out
+
+
+def test_the_default_and_paper_configs_write_no_schema_default_again():
+    """The schema holds each default once: config.yaml sets only what the local scale changes, and
+    paper.yaml only what the paper changes plus the keys config.yaml sets (merged key by key; that
+    it restates them all is test_workflow.py's test_other_configs_restate_every_key_of_the_default)."""
+    import yaml
+    from snakemake.utils import validate
+
+    defaults: dict = {}
+    validate(defaults, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))
+    default = _leaves(defaults)
+    local = _leaves(yaml.safe_load((REPO / "config" / "config.yaml").read_text()))
+    paper = _leaves(yaml.safe_load((REPO / "config" / "paper.yaml").read_text()))
+    assert not [k for k, v in local.items() if k in default and default[k] == v], "config.yaml restates defaults"
+    assert not [k for k, v in paper.items() if k not in local and k in default and default[k] == v], \
+        "paper.yaml restates defaults config.yaml does not change"
+
+
+def test_show_prints_the_merged_config_with_every_default():
+    import yaml
+
+    done = subprocess.run([sys.executable, "-m", "gaher", "config", "--show", "config/paper.yaml"], cwd=REPO,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    shown = yaml.safe_load(done.stdout)
+    assert shown["train"]["epochs"] == 50 and shown["train"]["stop_at"] == 0.85  # paper.yaml's, the default
+    assert shown["ga"]["population_size"] == 30 and shown["ga"]["mutation_rate"] == 0.1
+    assert shown["tau_sweep"]["seeds"] == [100, 101, 102] and shown["random_search"]["enabled"] is False
+
+
 def test_the_interruption_docs_say_what_to_do_after_snakemake_died():
     # A kill -9, SIGHUP or OOM kill of Snakemake leaves orphaned jobs and a lock; "run the same
     # command again" alone is not enough (the cluster-path issue, fault 8).
@@ -182,7 +220,10 @@ def test_each_shipped_memory_request_lies_above_the_measured_peak_of_what_it_tra
 
     with open(REPO / "bench" / "results" / "peak_rss.csv", newline="") as handle:
         peaks = {(r["task"], int(r["workers"])): r for r in csv.DictReader(handle)}
+    from snakemake.utils import validate
+
     config = merged([REPO / "config" / "config.yaml", *(REPO / "config" / part for part in name.split())])
+    validate(config, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))  # the defaults, as the workflow
     resources = config["resources"]
     for task, workers, worker_cycles in sorted(_trained(config)):
         assert (task, workers) in peaks, f"{name}: no measured peak for {task} with {workers} workers " \

@@ -135,12 +135,19 @@ def config_main(argv: list[str]) -> int:
     parser.add_argument("--base", type=Path, default=Path("config/config.yaml"),
                         help="the Snakefile's configfile, merged first")
     parser.add_argument("--schema", type=Path, default=Path("workflow/schemas/config.schema.yaml"))
+    parser.add_argument("--show", action="store_true",
+                        help="print the merged config, every default filled, as the workflow sees it (YAML)")
     args = parser.parse_args(argv)
     try:
-        plan = check_workflow(merged([args.base, *args.files]), args.schema)
+        config = merged([args.base, *args.files])
+        plan = check_workflow(config, args.schema)
     except ConfigFileError as err:
         print(f"gaher config: error: {err}", file=sys.stderr)
         return 2
+    if args.show:
+        import yaml
+
+        print(yaml.safe_dump(config, sort_keys=False, default_flow_style=None, width=100), end="")
     runs = sum(map(len, plan.ga_runs.values()))
     print(f"gaher config: {', '.join(map(str, args.files))}: valid ({runs} GA run{'s' * (runs != 1)})",
           file=sys.stderr)
