@@ -21,8 +21,9 @@ def _progress(run_dir: Path, success: list[float], seconds_per_epoch: float = 10
 def _finished(run_dir: Path, success: list[float], status: str = "ok", cap: int = 5) -> None:
     _progress(run_dir, success)
     reached = next((e for e, s in enumerate(success, 1) if s >= 0.85), None)
-    write_json_atomic(run_dir / "run.json", {"status": status, "epochs_to_threshold": reached,
-                                             "epochs_run": len(success), "config": {"epochs": cap}})
+    config = {"epochs": cap, "task": "FetchPush-v4", "n_test_rollouts": 10, "workers": 2, "rollout_batch_size": 2}
+    write_json_atomic(run_dir / "run.json", {"status": status, "epochs_to_threshold": reached, "wall_s": 25.0,
+                                             "epochs_run": len(success), "config": config})
 
 
 def test_an_empty_or_missing_tree_says_nothing_has_run(tmp_path):
@@ -55,6 +56,7 @@ def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path
     write_json_atomic(directory / "config.json", population["config"])
     write_json_atomic(directory / "gen000.json", population)
     _finished(directory / "runs" / "gen000" / "ind000", [0.5, 0.9])
+    (directory / "runs" / "gen000" / "ind000" / "fine_tests.csv").write_text("a,b\n1,2\n3,4\n5,6\n")
     _progress(directory / "runs" / "gen000" / "ind001", [0.1, 0.2])
     assessed = {**population, "kind": "assessed",
                 "individuals": [{**ind, "fitness": f} for ind, f in zip(population["individuals"], [0.5, 0.0, 0.0],
@@ -65,6 +67,10 @@ def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path
     assert "GA polyak_gamma FetchPush-v4 ga0: generations 1/2 assessed; trainings 1 done, 0 running, 5 left" in text
     assert f"best so far: g000-i00 (polyak {first['params']['polyak']}, gamma {first['params']['gamma']})" in text
     assert "stopped ga/polyak_gamma/FetchPush-v4/ga0/runs/gen000/ind001: epoch 2" in text
+    # What ind000 spent: 200 env steps (progress.csv's last row); tests: 2 epochs + 3 finer tests, each
+    # 10 rollouts x 2 workers x 2 episodes of 50 steps; its run.json's wall time.
+    assert ("spent: 1 training finished (1 reached the threshold), 200 env steps trained, 10,000 in tests, "
+            "25 s of training wall time") in text
     # 1 stopped at epoch 2 of 5, 1 not started, 3 of generation 1: (3 + 5 + 3 x 5) epochs x 10 s.
     assert "10 s per epoch measured): 0.1 h of one core" in text
 

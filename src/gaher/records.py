@@ -19,6 +19,8 @@ from gaher.atomic import write_json_atomic
 
 RUN_JSON = "run.json"
 PROGRESS_CSV = "progress.csv"
+FINE_TESTS_CSV = "fine_tests.csv"
+"""The finer tests of ``test_every_cycles``: one row per test, beside progress.csv's epoch tests."""
 EPOCH, ENV_STEPS, WALL_S, TEST_SUCCESS = "epoch", "env_steps", "wall_s", "test/success_rate"
 PROGRESS_COLUMNS: tuple[str, ...] = (
     EPOCH, ENV_STEPS, "episodes", "updates", WALL_S, TEST_SUCCESS, "train/success_rate",

@@ -20,12 +20,14 @@ from typing import Any
 
 from gaher import layout
 from gaher.ga.config import evaluations_in_generation, train_seeds, validate_ga_config
-from gaher.records import PROGRESS_CSV, RUN_JSON, TEST_SUCCESS, TRAIN_LOCK, WALL_S
+from gaher.records import ENV_STEPS, FINE_TESTS_CSV, PROGRESS_CSV, RUN_JSON, TEST_SUCCESS, TRAIN_LOCK, WALL_S
+from gaher.tasks import get_task
 
 
 @dataclass
 class Training:
-    """One run directory: its state, epochs so far, last test success and mean seconds per epoch."""
+    """One run directory: its state, epochs so far, last test success, mean seconds per epoch and,
+    once finished, what it spent (env steps trained and tested, run.json's wall time)."""
 
     path: Path
     state: str  # "done", "diverged", "error", "cached", "raced", "running", "stopped", "not started"
@@ -34,22 +36,36 @@ class Training:
     seconds_per_epoch: float | None = None
     epochs_to_threshold: int | None = None
     cap: int | None = None
+    env_steps: int = 0
+    test_env_steps: int = 0
+    wall_s: float = 0.0
 
 
-def _progress(run_dir: Path) -> tuple[int, float | None, float | None]:
-    """(epochs logged, last test success, mean wall seconds per epoch) of progress.csv."""
-    path = run_dir / PROGRESS_CSV
-    if not path.exists():
-        return 0, None, None
+def _rows(path: Path) -> list[dict[str, str]]:
     try:
         with path.open(newline="") as handle:
-            rows = list(csv.DictReader(handle))
+            return list(csv.DictReader(handle))
     except OSError:
-        return 0, None, None
+        return []
+
+
+def _progress(run_dir: Path) -> tuple[int, float | None, float | None, int]:
+    """(epochs logged, last test success, mean wall seconds per epoch, env steps) of progress.csv."""
+    rows = _rows(run_dir / PROGRESS_CSV)
     if not rows:
-        return 0, None, None
+        return 0, None, None, 0
     wall = float(rows[-1][WALL_S])
-    return len(rows), float(rows[-1][TEST_SUCCESS]), wall / len(rows)
+    return len(rows), float(rows[-1][TEST_SUCCESS]), wall / len(rows), int(rows[-1][ENV_STEPS])
+
+
+def test_env_steps(run_dir: Path, record: dict[str, Any]) -> int:
+    """Env steps a finished training's tests ran, which progress.csv's env_steps leave out: one test per
+    epoch and one per row of fine_tests.csv, each n_test_rollouts x workers x rollout_batch_size
+    episodes of the task's horizon (gaher.trainer)."""
+    config = record["config"]
+    tests = record["epochs_run"] + len(_rows(run_dir / FINE_TESTS_CSV))
+    episodes = config["n_test_rollouts"] * config["workers"] * config["rollout_batch_size"]
+    return tests * episodes * get_task(config["task"]).horizon
 
 
 def _locked(run_dir: Path) -> bool:
@@ -69,7 +85,7 @@ def _locked(run_dir: Path) -> bool:
 
 def training(run_dir: Path) -> Training:
     """The state of one training from its directory's files."""
-    epochs, last, per_epoch = _progress(run_dir)
+    epochs, last, per_epoch, env_steps = _progress(run_dir)
     record_path = run_dir / RUN_JSON
     if record_path.exists():
         try:
@@ -78,8 +94,10 @@ def training(run_dir: Path) -> Training:
             return Training(run_dir, "error", epochs, last, per_epoch)
         status = record.get("status")
         state = {"ok": "done", "diverged": "diverged", "cached": "cached", "raced": "raced"}.get(status, "error")
-        cap = (record.get("config") or {}).get("epochs")
-        return Training(run_dir, state, epochs, last, per_epoch, record.get("epochs_to_threshold"), cap)
+        if state not in ("done", "diverged"):
+            return Training(run_dir, state, epochs, last, per_epoch)
+        return Training(run_dir, state, epochs, last, per_epoch, record.get("epochs_to_threshold"),
+                        record["config"]["epochs"], env_steps, test_env_steps(run_dir, record), record[WALL_S])
     if _locked(run_dir):
         return Training(run_dir, "running", epochs, last, per_epoch)
     return Training(run_dir, "stopped" if epochs else "not started", epochs, last, per_epoch)
@@ -166,6 +184,12 @@ def report(results_dir: Path) -> str:
         lines.append(f"GA {experiment} {task} ga{seed}: generations {run.generations_assessed}/"
                      f"{run.generations_planned} assessed; trainings {len(done)} done, {len(running)} running, "
                      f"{run.trainings_left} left" + (f", {raced} raced off" if raced else ""))
+        if done:
+            lines.append(f"  spent: {len(done)} training{'s' * (len(done) != 1)} finished "
+                         f"({sum(t.epochs_to_threshold is not None for t in done)} reached the threshold), "
+                         f"{sum(t.env_steps for t in done):,} env steps trained, "
+                         f"{sum(t.test_env_steps for t in done):,} in tests, "
+                         f"{sum(t.wall_s for t in done):,.0f} s of training wall time")
         if run.best is not None:
             params = ", ".join(f"{k} {run.best['params'][k]}" for k in run.searched)
             lines.append(f"  best so far: {run.best['id']} ({params}), epochs to threshold "

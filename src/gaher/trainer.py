@@ -40,6 +40,7 @@ from gaher.normalizer import Normalizer
 from gaher.records import (
     ENV_STEPS,
     EPOCH,
+    FINE_TESTS_CSV,
     PROGRESS_COLUMNS,
     PROGRESS_CSV,
     RUN_JSON,
@@ -307,7 +308,7 @@ def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-RUN_FILES = (RUN_JSON, PROGRESS_CSV, "fine_tests.csv", "episode_stats.csv", WEIGHTS_NPZ)
+RUN_FILES = (RUN_JSON, PROGRESS_CSV, FINE_TESTS_CSV, "episode_stats.csv", WEIGHTS_NPZ)
 """Every file a training writes in its run directory; a new run removes them all before it writes."""
 
 
@@ -353,7 +354,7 @@ class _Progress:
     def write(self, out_dir: Path) -> None:
         write_text_atomic(out_dir / PROGRESS_CSV, progress_csv(self.rows))
         if self.fine_rows:
-            write_text_atomic(out_dir / "fine_tests.csv", fine_tests_csv(self.fine_rows))
+            write_text_atomic(out_dir / FINE_TESTS_CSV, fine_tests_csv(self.fine_rows))
         if self.stats_rows:
             write_text_atomic(out_dir / "episode_stats.csv", episode_stats_csv(self.stats_rows))
 
@@ -455,7 +456,7 @@ def _train(cfg: TrainConfig, out_dir: Path, log, checkpoint: Path | None, checkp
                 progress.cycles += 1
                 if cfg.test_every_cycles is not None and progress.cycles % cfg.test_every_cycles == 0:
                     progress.fine_rows.append((progress.cycles, progress.env_steps, trainer.fine_test()))
-                    write_text_atomic(out_dir / "fine_tests.csv", fine_tests_csv(progress.fine_rows))
+                    write_text_atomic(out_dir / FINE_TESTS_CSV, fine_tests_csv(progress.fine_rows))
                     if record.fine_env_steps_to_threshold is None and progress.fine_rows[-1][2] >= cfg.stop_at:
                         record.fine_env_steps_to_threshold = progress.env_steps
             test_success, mean_q = trainer.test()

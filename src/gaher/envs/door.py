@@ -162,7 +162,7 @@ class DoorOpeningEnv(GoalEnv):
 
     ``start_mixture`` gives the probability of each non-standard start state (the rest start
     standard) and ``goal_angles`` the range of theta*; the defaults are the task's, the others
-    serve training-only variants (docs/door.md, bench/door_pilots.py). Each finished episode's
+    serve training-only variants (docs/door.md, pilots/door_pilots.py). Each finished episode's
     diagnostics (did the door move, where did it end) are kept for ``pop_episode_stats``.
     """
 

@@ -1,6 +1,6 @@
 """Epochs for baselines' original parameters to reach 0.85 test success on FetchReach-v4, per seed.
 
-Usage: python bench/fetchreach_seeds.py [--seeds 0 1 2] [--epochs 5] [--out bench/results/fetchreach]
+Usage: python pilots/fetchreach_seeds.py [--seeds 0 1 2] [--epochs 5] [--out results/pilots/fetchreach_seeds]
 Each run is the trainer's default (1 worker, n_cycles 10, fp32, 1 thread); its raw logs are kept.
 """
 
@@ -19,7 +19,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--epochs", type=int, default=5)
     parser.add_argument("--precision", default="fp32")
-    parser.add_argument("--out", type=Path, default=Path("bench/results/fetchreach"))
+    parser.add_argument("--out", type=Path, default=Path("results/pilots/fetchreach_seeds"))
     args = parser.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, precision {args.precision}")
     print("| seed | epochs to 0.85 | env steps to 0.85 | final test success | wall s |")

@@ -7,9 +7,9 @@ The table (printed, and kept as ``--out``/pilots.md) and the curves (``--out``/c
 success and the share of test episodes that moved the door, per epoch) read only those logs, so
 ``--table-only`` rebuilds both without training.
 
-    python bench/door_pilots.py --designs grasp_start handle_start --epochs 10
-    python bench/door_pilots.py --designs grasp_start --seeds 0 1 2 --epochs 50 --stop
-    python bench/door_pilots.py --table-only
+    python pilots/door_pilots.py --designs grasp_start handle_start --epochs 10
+    python pilots/door_pilots.py --designs grasp_start --seeds 0 1 2 --epochs 50 --stop
+    python pilots/door_pilots.py --table-only
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from gaher.config import TrainConfig
 from gaher.envs.door import DESIGNS, DOOR_MOVED
 from gaher.tasks import TASKS, get_task
 
-DEFAULT_OUT = Path("bench/results/door_pilots")
+DEFAULT_OUT = Path("results/pilots/door_pilots")
 
 
 def register_design(design: str) -> str:

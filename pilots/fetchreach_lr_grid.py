@@ -6,7 +6,7 @@ epoch, capped at 15 epochs, stopping at the first epoch with test success >= 0.8
 [0, 1] x [0, 1] range that learns decides whether a GA of a few dozen trainings can find a learner
 at all. Raw logs go to ``--out``/q<Q>_pi<P>/; ``--table-only`` rebuilds the table from them.
 
-    python bench/fetchreach_lr_grid.py --q-lrs 0.001 0.01 0.1 1 --pi-lrs 0.001 0.01 0.1 1
+    python pilots/fetchreach_lr_grid.py --q-lrs 0.001 0.01 0.1 1 --pi-lrs 0.001 0.01 0.1 1
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import json
 import os
 from pathlib import Path
 
-DEFAULT_OUT = Path("bench/results/fetchreach_lr_grid")
+DEFAULT_OUT = Path("results/pilots/fetchreach_lr_grid")
 GRID = (0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0)
 
 

@@ -5,7 +5,7 @@ action, which stands for an untrained policy's output; per start state, the shar
 which the hinge moved more than DOOR_MOVED, the median final gripper-to-handle distance and the
 largest final hinge angle. This is what decides whether HER ever sees an opened door.
 
-    python bench/door_exploration.py [--episodes 40] [--seed 0]
+    python pilots/door_exploration.py [--episodes 40] [--seed 0]
 """
 
 from __future__ import annotations
