@@ -568,19 +568,20 @@ def _search_frames() -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
 def test_the_search_table_puts_each_run_beside_its_spend_and_counts_never_reached_as_beyond():
     progress, best, runs = _search_frames()
     table = tables.search_table(progress, best, runs).set_index(["level", "method", "ga_seed"], drop=False)
-    run0 = table.loc[("run", "random", 0)]
+    run0 = table.loc[("variant", "random", 0)]
     assert (run0["trainings"], run0["env_steps_trained"], run0["polyak"]) == (11, 3000, 0.184)
     assert (run0["reached"], run0["runs"]) == (3, 3)
     assert (run0["epochs_median"], run0["epochs_low"], run0["epochs_high"]) == (10, 9, 12)
     assert run0["coverage"] == pytest.approx(0.75)  # the range of 3 values: 1 - 2^(1-3)
-    run1 = table.loc[("run", "random", 1)]
+    run1 = table.loc[("variant", "random", 1)]
     assert run1["reached"] == 0 and math.isnan(run1["epochs_median"]) and math.isinf(run1["epochs_low"])
-    original = table[table["level"] == "parameter set"].iloc[0]
+    original = table[(table["level"] == "variant") & table["ga_seed"].isna()].iloc[0]
     assert (original["method"], original["reached"], original["epochs_median"], original["epochs_high"]) == \
         ("original", 2, 25, math.inf)
-    pooled = table[table["level"] == "pooled"].iloc[0]
+    pooled = table[table["level"] == "method"].iloc[0]
     assert (pooled["trainings"], pooled["runs"], pooled["reached"]) == (22, 6, 3)
     shown = tables.search_display(tables.search_table(progress, best, runs))
+    assert list(shown["Run"]) == ["n/a", "seed 0", "seed 1", "all runs"]
     assert list(shown["Search"]) == ["original (baselines)", "random search over polyak, gamma",
                                      "random search over polyak, gamma", "random search over polyak, gamma"]
     assert list(shown["Best's parameters"])[:2] == ["polyak 0.95, gamma 0.98", "polyak 0.184, gamma 0.98"]

@@ -449,16 +449,17 @@ def _held_out(frame: pd.DataFrame, confidence: float) -> dict:
 
 def search_table(progress: pd.DataFrame, best: pd.DataFrame, runs: pd.DataFrame,
                  confidence: float = 0.95) -> pd.DataFrame:
-    """Per task, what each search run spent and what its best gave on the held-out seeds: one row
-    per GA (or random-search) run (level 'run'), per search pooled over its runs ('pooled'), and per
-    named parameter set ('parameter set'). Held out: reached k/n and the median epochs and env steps
+    """Per task, what each search run spent and what its best gave on the held-out seeds: one row per
+    compare variant (level 'variant': each GA or random-search run's best, and each named parameter
+    set) and one per search method pooled over its runs (level 'method'), the levels of the epochs
+    table. Held out: reached k/n and the median epochs and env steps
     to the threshold with their order-statistic interval, a never-reached run counting as beyond
     every bound (gaher.analysis.statistics.median_interval), so censored runs are not averaged away."""
     rows = []
     for task, frame in runs.groupby("task", sort=True):
         for method, held in frame[frame["ga_seed"].isna()].groupby("method", sort=True):
             params = held.iloc[0]
-            rows.append({"task": task, "level": "parameter set", "method": method, "searched": "",
+            rows.append({"task": task, "level": "variant", "method": method, "searched": "",
                          **{name: params[name] for name in SEARCHED_PARAMS}, **_held_out(held, confidence)})
         searches = frame[frame["ga_seed"].notna()]
         for method, held_all in searches.groupby("method", sort=True):
@@ -469,13 +470,13 @@ def search_table(progress: pd.DataFrame, best: pd.DataFrame, runs: pd.DataFrame,
                 run_best = bests[bests["ga_seed"] == ga_seed]
                 if run_best.empty:
                     raise ValueError(f"{task} {method} GA run {ga_seed}: held-out runs but no best in ga_best")
-                rows.append({"task": task, "level": "run", "method": method, "ga_seed": int(ga_seed),
+                rows.append({"task": task, "level": "variant", "method": method, "ga_seed": int(ga_seed),
                              "trainings": int(run_spent["trained"].sum()),
                              "env_steps_trained": int(run_spent["env_steps_trained"].sum()),
                              "searched": run_best["searched"].iloc[0],
                              **{name: run_best[name].iloc[0] for name in SEARCHED_PARAMS},
                              **_held_out(held, confidence)})
-            rows.append({"task": task, "level": "pooled", "method": method,
+            rows.append({"task": task, "level": "method", "method": method,
                          "trainings": int(spent["trained"].sum()),
                          "env_steps_trained": int(spent["env_steps_trained"].sum()),
                          "searched": bests["searched"].iloc[0] if len(bests) else "",
@@ -498,10 +499,10 @@ def search_display(table: pd.DataFrame) -> pd.DataFrame:
                 names = rec.searched.split(";")  # random search searches what its config (or match) says
                 label = f"{label} over {', '.join(names) if len(names) < len(SEARCHED_PARAMS) else 'all six'}"
             params = (", ".join(f"{name} {fmt_number(getattr(rec, name), 3)}" for name in shown)
-                      if rec.level != "pooled" else NA)
+                      if rec.level != "method" else NA)
             rows.append({
                 "Task": task, "Search": label,
-                "Run": {"run": f"seed {rec.ga_seed}", "pooled": "all runs", "parameter set": NA}[rec.level],
+                "Run": "all runs" if rec.level == "method" else NA if pd.isna(rec.ga_seed) else f"seed {rec.ga_seed}",
                 "Trainings": NA if pd.isna(rec.trainings) else str(rec.trainings),
                 "Env steps spent": fmt_steps(rec.env_steps_trained), "Best's parameters": params,
                 "Held-out: reached": f"{rec.reached}/{rec.runs}",
