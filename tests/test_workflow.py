@@ -182,6 +182,8 @@ INVALID_CONFIGS = [
     ({"ga": {"elitism": 9}}, "config ga / ga_polyak_gamma.ga (GA run polyak_gamma FetchReach-v4 ga0): elitism = 9"),
     ({"ga": {"operators": {"selection": {"name": "roulette"}}}},
      "operators.selection.name = 'roulette' must be one of: linear_ranking, tournament"),
+    ({"ga": {"operators": {"selection": {"name": ["tournament"]}}}},
+     "operators.selection.name = ['tournament'] must be one of: linear_ranking, tournament"),
     # plan_workflow: held-out seeds
     ({"compare": {"seeds": [0, 1]}}, "compare.seeds and ga.train_seed must be disjoint: seed 0"),
     ({"compare": {"per_task": {"FetchReach-v4": {"seeds": [0]}}}}, "compare.per_task.FetchReach-v4.seeds"),

@@ -247,3 +247,16 @@ def test_the_two_readme_commands_are_make_targets_and_ci_runs_the_test_one():
         assert any("pip install --quiet torch==2.13.0" in line for line in lines)  # the set-up first
         assert lines[-1].endswith(command), lines[-1]
     assert "make test" in (REPO / ".ci" / "run").read_text()
+
+
+@pytest.mark.parametrize("match", [None, "all"])
+def test_random_search_beside_a_ga_with_its_own_operators_breeds_nothing_and_drops_them(match):
+    from gaher.workflow_config import check_workflow, merged
+
+    config = merged([REPO / "config" / "config.yaml"])
+    config["ga"]["operators"] = {"selection": {"name": "tournament", "size": 2}}
+    config["random_search"] = {"enabled": True, "match": match, "runs": [{"task": "FetchReach-v4", "ga_seeds": [0]}]}
+    plan = check_workflow(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
+    configs = {key[0]: cfg for key, cfg in plan.ga_configs.items()}
+    assert configs["all"]["operators"] == {"selection": {"name": "tournament", "size": 2}}
+    assert configs["random"]["scheme"] == "random" and "operators" not in configs["random"]

@@ -35,7 +35,6 @@ class Training:
     last_success: float | None = None
     seconds_per_epoch: float | None = None
     epochs_to_threshold: int | None = None
-    cap: int | None = None
     env_steps: int = 0
     test_env_steps: int = 0
     wall_s: float = 0.0
@@ -96,8 +95,11 @@ def training(run_dir: Path) -> Training:
         state = {"ok": "done", "diverged": "diverged", "cached": "cached", "raced": "raced"}.get(status, "error")
         if state not in ("done", "diverged"):
             return Training(run_dir, state, epochs, last, per_epoch)
-        return Training(run_dir, state, epochs, last, per_epoch, record.get("epochs_to_threshold"),
-                        record["config"]["epochs"], env_steps, test_env_steps(run_dir, record), record[WALL_S])
+        try:
+            return Training(run_dir, state, epochs, last, per_epoch, record.get("epochs_to_threshold"),
+                            env_steps, test_env_steps(run_dir, record), record[WALL_S])
+        except (KeyError, TypeError):  # not a run.json gaher.trainer wrote
+            return Training(run_dir, "error", epochs, last, per_epoch)
     if _locked(run_dir):
         return Training(run_dir, "running", epochs, last, per_epoch)
     return Training(run_dir, "stopped" if epochs else "not started", epochs, last, per_epoch)

@@ -157,8 +157,9 @@ def ga_run_config(config: dict[str, Any], experiment: str, task: str, ga_seed: i
     cfg = {k: v for k, v in shared.items() if k != "train"}
     cfg.update({k: v for k, v in override.items() if k != "train"})
     cfg["searched"] = list(GA_EXPERIMENTS[experiment])
-    if experiment == RANDOM_SEARCH:  # the GA's budget and decoding, without selection
+    if experiment == RANDOM_SEARCH:  # the GA's budget and decoding, without selection or breeding
         cfg["scheme"], cfg["elitism"] = "random", 0
+        cfg.pop("operators", None)
     cfg["seed"] = int(ga_seed)
     cfg["train"] = {**train_settings(config, shared["train"], override.get("train", {})), "task": task}
     return cfg
@@ -173,6 +174,7 @@ def _matched_random_search(config: dict[str, Any], task: str, ga_seed: int) -> d
                                   "experiment's settings are the control's")
     cfg = ga_run_config(config, config["random_search"]["match"], task, ga_seed)
     cfg.pop("race_factor", None)
+    cfg.pop("operators", None)  # it breeds nothing
     try:
         trainings = planned_trainings(cfg)
     except GAConfigError as err:

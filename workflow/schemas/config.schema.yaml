@@ -46,7 +46,7 @@ $defs:
       train_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true, description: "k training seeds per candidate (needs fitness mean_epochs; racing across them); must be disjoint from compare.seeds"}
       rng_stream: {type: integer, minimum: 1, description: "the GA's draws from default_rng([seed, generation, rng_stream]), a stream of its own (docs/ga.md, Random streams)"}
       fine_test_cycles: {type: integer, minimum: 1, description: "with fitness env_steps: test every this many cycles"}
-      operators: {type: object, description: "{selection|crossover|mutation: {name, parameters}}: breed with an operator of gaher.ga.operators.REGISTRY instead of the paper's (generational and steady_state; names and parameters checked by the GA config, docs/ga.md)"}
+      operators: {type: [object, "null"], description: "null or left out: the paper's operators; {selection|crossover|mutation: {name, parameters}}: breed with an operator of gaher.ga.operators.REGISTRY instead of the paper's (generational and steady_state; names and parameters checked by the GA config, docs/ga.md)"}
       population_size: {type: integer, minimum: 2, description: "individuals per generation (steady_state: of generation 0)"}
       generations: {type: integer, minimum: 1, maximum: 999, description: "generations, numbered 0 .. generations-1"}
       selection_pressure: {type: number, minimum: 1, maximum: 2, description: "linear ranking selection pressure s"}

@@ -452,7 +452,7 @@ def search_table(progress: pd.DataFrame, best: pd.DataFrame, runs: pd.DataFrame,
     """Per task, what each search run spent and what its best gave on the held-out seeds: one row per
     compare variant (level 'variant': each GA or random-search run's best, and each named parameter
     set) and one per search method pooled over its runs (level 'method'), the levels of the epochs
-    table. Held out: reached k/n and the median epochs and env steps
+    table (a named set is one variant: no pooled row). Held out: reached k/n and the median epochs and env steps
     to the threshold with their order-statistic interval, a never-reached run counting as beyond
     every bound (gaher.analysis.statistics.median_interval), so censored runs are not averaged away."""
     rows = []

@@ -112,13 +112,6 @@ def _int_field(cfg: dict[str, Any], name: str, lo: int, hi: int | None = None) -
         raise GAConfigError(f"{name} = {value!r} must be an integer {allowed}")
 
 
-def _unit_field(cfg: dict[str, Any], name: str, lo: float = 0.0, hi: float = 1.0) -> None:
-    value = cfg[name]
-    if not _is_number(value) or not lo <= value <= hi:
-        raise GAConfigError(f"{name} = {value!r} must be a number in [{lo:g}, {hi:g}]")
-    cfg[name] = float(value)
-
-
 def _choice_field(cfg: dict[str, Any], name: str, choices: tuple[str, ...]) -> None:
     if cfg[name] not in choices:
         raise GAConfigError(f"{name} = {cfg[name]!r} must be one of: {', '.join(choices)}")
@@ -248,7 +241,7 @@ def _operators(cfg: dict[str, Any]) -> None:
         if not isinstance(choice, dict) or "name" not in choice:
             raise GAConfigError(f"operators.{kind} = {choice!r} must be a mapping {{name: ..., parameter: value}}")
         name = choice["name"]
-        if name not in REGISTRY[kind]:
+        if not isinstance(name, str) or name not in REGISTRY[kind]:
             raise GAConfigError(f"operators.{kind}.name = {name!r} must be one of: {', '.join(REGISTRY[kind])}")
         params = REGISTRY[kind][name].params
         extra = sorted(set(choice) - {"name"} - set(params))
