@@ -158,8 +158,7 @@ def ga_run_config(config: dict[str, Any], experiment: str, task: str, ga_seed: i
     cfg.update({k: v for k, v in override.items() if k != "train"})
     cfg["searched"] = list(GA_EXPERIMENTS[experiment])
     if experiment == RANDOM_SEARCH:  # the GA's budget and decoding, without selection or breeding
-        cfg["scheme"], cfg["elitism"] = "random", 0
-        cfg.pop("operators", None)
+        _as_random_search(cfg)
     cfg["seed"] = int(ga_seed)
     cfg["train"] = {**train_settings(config, shared["train"], override.get("train", {})), "task": task}
     return cfg
@@ -174,13 +173,20 @@ def _matched_random_search(config: dict[str, Any], task: str, ga_seed: int) -> d
                                   "experiment's settings are the control's")
     cfg = ga_run_config(config, config["random_search"]["match"], task, ga_seed)
     cfg.pop("race_factor", None)
-    cfg.pop("operators", None)  # it breeds nothing
     try:
         trainings = planned_trainings(cfg)
     except GAConfigError as err:
         raise WorkflowConfigError(f"config random_search.match: {err}") from None
-    cfg.update(scheme="random", elitism=0, rng_stream=1, population_size=trainings, generations=1)
+    _as_random_search(cfg)
+    cfg.update(rng_stream=1, population_size=trainings, generations=1)
     return cfg
+
+
+def _as_random_search(cfg: dict[str, Any]) -> None:
+    """A GA config turned random search: fresh random genomes every generation, no elites, and no
+    breeding operators (it breeds nothing)."""
+    cfg.pop("operators", None)
+    cfg.update(scheme="random", elitism=0)
 
 
 def _check_task(field_name: str, task: str) -> None:

@@ -109,13 +109,14 @@ def _check_directory_agrees(directory: Path, where: dict[str, str], config: dict
     """The run's directory (task, seed, polyak or parameter set) names what its run.json's config holds:
     a run copied or renamed into another run's place is refused, not read under the wrong label."""
     expected: dict[str, Any] = {"task": where["task"], "seed": int(where["seed"])}
+    rounded = set()  # a sweep directory names its polyak with two decimals (gaher.layout)
     if "polyak" in where:
         expected["polyak"] = float(where["polyak"])
+        rounded.add("polyak")
     expected.update(PARAM_SETS.get(variant, {}))
     for name, value in expected.items():
         held = config.get(name)
-        same = held == value if name != "polyak" or "polyak" not in where else round(float(held), 2) == value
-        if not same:
+        if (round(float(held), 2) if name in rounded else held) != value:
             raise LogError(f"{directory}: its directory names {name} = {value!r}, its run.json's config holds {held!r}")
 
 
