@@ -525,9 +525,34 @@ def test_the_reached_share_figure_steps_up_at_each_seeds_epoch(compare_runs, tmp
     original = lines["original (baselines) (2 seeds)"]
     # Seed 1 reached at epoch 3, seed 2 never (cap 4): 0, 0, 1/2, 1/2.
     assert list(original.get_ydata()) == [0.0, 0.0, 0.5, 0.5]
-    assert list(lines["all-ga0 (2 seeds)"].get_ydata()) == [0.5, 1.0, 1.0, 1.0]
+    assert list(lines["GA over all six, run 0 (2 seeds)"].get_ydata()) == [0.5, 1.0, 1.0, 1.0]
     plots.save_figure(fig, [tmp_path / "reached.png"])
     assert (tmp_path / "reached.png").stat().st_size > 0
+
+
+def test_the_reached_share_figure_fits_a_legend_of_many_variants_in_one_panel():
+    # The FetchPush GA study: one task, the two named sets and five search runs' bests below one panel.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from gaher.analysis import plots
+
+    variants = [("original", None), ("paper_table1", None), *((layout.POLYAK_GAMMA, s) for s in range(3)),
+                *(("random", s) for s in range(2))]
+    runs = pd.DataFrame([{"task": "FetchPush-v4", "variant": m if s is None else f"{m}-ga{s}", "method": m,
+                          "ga_seed": s, "seed": seed, "max_epochs": 30, "epochs_to_threshold": 10 + seed}
+                         for m, s in variants for seed in range(2)])
+    # A scale note as long as a study's (four lines under the panel) squeezes the panel most.
+    fig = plots.plot_reached_share(runs, "a long scale note, " * 30)
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    fig.draw(renderer)
+    ax = fig.axes[0]
+    inside = fig.bbox
+    for artist in (ax.get_legend(), ax.xaxis.label, ax.yaxis.label):
+        box = artist.get_window_extent(renderer)
+        assert inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0 and box.y1 <= inside.y1, artist
+    assert not ax.get_legend().get_window_extent(renderer).overlaps(ax.xaxis.label.get_window_extent(renderer))
+    labels = [text.get_text() for text in ax.get_legend().get_texts()]
+    assert "GA over polyak, gamma, run 2 (2 seeds)" in labels and "random search, run 1 (2 seeds)" in labels
 
 
 def test_a_curve_of_one_epoch_is_drawn_as_a_marked_point():

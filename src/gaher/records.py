@@ -21,6 +21,8 @@ RUN_JSON = "run.json"
 PROGRESS_CSV = "progress.csv"
 FINE_TESTS_CSV = "fine_tests.csv"
 """The finer tests of ``test_every_cycles``: one row per test, beside progress.csv's epoch tests."""
+EPISODE_STATS_CSV = "episode_stats.csv"
+"""Per-epoch means of an env's own episode statistics (DoorOpening's door angle), where it keeps any."""
 EPOCH, ENV_STEPS, WALL_S, TEST_SUCCESS = "epoch", "env_steps", "wall_s", "test/success_rate"
 PROGRESS_COLUMNS: tuple[str, ...] = (
     EPOCH, ENV_STEPS, "episodes", "updates", WALL_S, TEST_SUCCESS, "train/success_rate",

@@ -39,6 +39,7 @@ from gaher.her import ReplayBuffer, sample_her_transitions
 from gaher.normalizer import Normalizer
 from gaher.records import (
     ENV_STEPS,
+    EPISODE_STATS_CSV,
     EPOCH,
     FINE_TESTS_CSV,
     PROGRESS_COLUMNS,
@@ -308,7 +309,7 @@ def fine_tests_csv(rows: list[tuple[int, int, float]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-RUN_FILES = (RUN_JSON, PROGRESS_CSV, FINE_TESTS_CSV, "episode_stats.csv", WEIGHTS_NPZ)
+RUN_FILES = (RUN_JSON, PROGRESS_CSV, FINE_TESTS_CSV, EPISODE_STATS_CSV, WEIGHTS_NPZ)
 """Every file a training writes in its run directory; a new run removes them all before it writes."""
 
 
@@ -356,7 +357,7 @@ class _Progress:
         if self.fine_rows:
             write_text_atomic(out_dir / FINE_TESTS_CSV, fine_tests_csv(self.fine_rows))
         if self.stats_rows:
-            write_text_atomic(out_dir / "episode_stats.csv", episode_stats_csv(self.stats_rows))
+            write_text_atomic(out_dir / EPISODE_STATS_CSV, episode_stats_csv(self.stats_rows))
 
 
 _RECORD_PROGRESS = ("epochs_to_threshold", "env_steps_to_threshold", "epochs_run", "final_test_success",

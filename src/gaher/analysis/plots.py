@@ -32,6 +32,8 @@ _XLABEL = {"epochs": "epoch", "env_steps": "env steps (all workers)"}
 _METADATA = {"pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
              "png": {"Software": None}}
 _ORIGINAL_STYLE = {"color": "black", "linestyle": "--"}
+_LEGEND_ROW_IN = 0.16
+"""Height in inches of one legend entry at fontsize 7, for legends placed below a panel."""
 
 
 def save_figure(fig: Figure, paths: Sequence[str | os.PathLike[str]]) -> None:
@@ -48,16 +50,18 @@ def save_figure(fig: Figure, paths: Sequence[str | os.PathLike[str]]) -> None:
         write_bytes_atomic(path, buffer.getvalue())
 
 
-def _grid(n_rows: int, n_cols: int) -> tuple[Figure, list[list[Axes]]]:
-    fig = Figure(figsize=(4.6 * n_cols, 3.4 * max(n_rows, 1) + 0.8), layout="constrained")
+def _grid(n_rows: int, n_cols: int, legend_rows: int = 0) -> tuple[Figure, list[list[Axes]]]:
+    """``legend_rows``: entries of a legend drawn below each panel row, which the figure grows by."""
+    height = (3.4 + _LEGEND_ROW_IN * legend_rows) * max(n_rows, 1) + 0.8
+    fig = Figure(figsize=(4.6 * n_cols, height), layout="constrained")
     axes = fig.subplots(max(n_rows, 1), n_cols, squeeze=False)
     return fig, [list(row) for row in axes]
 
 
-def _task_panels(tasks: Sequence[str]) -> tuple[Figure, list[Axes]]:
+def _task_panels(tasks: Sequence[str], legend_rows: int = 0) -> tuple[Figure, list[Axes]]:
     """A grid of up to three columns with one panel per task (in order); spare panels are blank."""
     n_cols = min(len(tasks), 3)
-    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols)
+    fig, axes = _grid(-(-len(tasks) // n_cols), n_cols, legend_rows)
     flat = [ax for row in axes for ax in row]
     for ax in flat[len(tasks):]:
         ax.set_axis_off()
@@ -307,6 +311,12 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
     return fig
 
 
+def _variant_label(run: pd.Series) -> str:
+    """A compare variant as the tables name it: a named set, or its search method and GA run."""
+    method = METHOD_LABELS.get(run["method"], run["method"])
+    return method if pd.isna(run["ga_seed"]) else f"{method}, run {int(run['ga_seed'])}"
+
+
 def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
     """The share of each compare variant's seeds that had reached the threshold by each epoch,
     one panel per task: a survival view in which a run that never reached it within its cap
@@ -315,7 +325,7 @@ def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
     tasks = sorted(runs["task"].unique())
     if not tasks:
         return _empty(title, scale_note)
-    fig, panels = _task_panels(tasks)
+    fig, panels = _task_panels(tasks, legend_rows=int(runs.groupby("task")["variant"].nunique().max()))
     for ax, task in zip(panels, tasks, strict=True):
         frame = runs[runs["task"] == task]
         cap = int(frame["max_epochs"].max())
@@ -325,7 +335,7 @@ def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
             share = reached_share(these["epochs_to_threshold"].to_numpy(dtype=float, na_value=float("nan")), cap)
             style = _ORIGINAL_STYLE if variant == ORIGINAL else {"color": f"C{i % 10}"}
             ax.step(range(1, cap + 1), share, where="post", linewidth=1.6,
-                    label=f"{METHOD_LABELS.get(variant, variant)} ({len(these)} seed{'s' if len(these) != 1 else ''})",
+                    label=f"{_variant_label(these.iloc[0])} ({len(these)} seed{'s' if len(these) != 1 else ''})",
                     **style)
         ax.set_title(task, fontsize=10)
         ax.set_xlabel("epoch")
