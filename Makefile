@@ -2,9 +2,11 @@
 # or pyproject.toml changed (the stamp .venv/.installed), then runs:
 #   make run     the default pipeline, `snakemake --cores 2` (config/config.yaml)
 #   make test    the test command, `pytest` (CI's .ci/run calls it too)
-# EXTRAS picks the install's extras (CI: make test EXTRAS=test,slurm).
+# EXTRAS picks the install's extras (CI: make test EXTRAS=test,slurm). TORCH_INDEX, where set, is
+# the index the torch wheel comes from (elsewhere: https://download.pytorch.org/whl/cpu, README).
 PYTHON ?= python3
 EXTRAS ?= test
+TORCH_INDEX ?=
 VENV := .venv
 comma := ,
 STAMP := $(VENV)/.installed-$(subst $(comma),-,$(EXTRAS))
@@ -23,6 +25,6 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/python -m pip install --quiet --upgrade pip
 	# The CPU wheel first: a bare torch requirement would pull a multi-GB CUDA build.
-	$(VENV)/bin/python -m pip install --quiet torch==2.13.0
+	$(VENV)/bin/python -m pip install --quiet torch==2.13.0 $(if $(TORCH_INDEX),--index-url $(TORCH_INDEX))
 	$(VENV)/bin/python -m pip install --quiet -e ".[$(EXTRAS)]"
 	touch $@
