@@ -24,7 +24,8 @@ test: $(STAMP)
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/python -m pip install --quiet --upgrade pip
-	# The CPU wheel first: a bare torch requirement would pull a multi-GB CUDA build.
+	# torch first, so the project's torch requirement installs nothing more. It is the CPU build only
+	# where pip finds one first (this project's machines hold it on local disk); elsewhere set TORCH_INDEX.
 	$(VENV)/bin/python -m pip install --quiet torch==2.13.0 $(if $(TORCH_INDEX),--index-url $(TORCH_INDEX))
 	$(VENV)/bin/python -m pip install --quiet -e ".[$(EXTRAS)]"
 	touch $@

@@ -4,14 +4,14 @@
 # random search at the same number of trainings? Run with:
 #   snakemake --cores 2 --configfile config/push_ga.yaml
 # From the committed raw logs alone (no training), once every run is committed: a logs overlay,
-# config/push_ga_logs.yaml, as the other studies have (not written yet: the study is under way).
+# config/push_ga_logs.yaml, as hard_tasks and ga_study have (not written yet: the study is under way).
 #
 # Budget (results/push_ga/PROVENANCE.md): 3 GA runs x 16 planned trainings (6 + 5 + 5: one elite
 # per bred generation is served by the fitness cache) + 2 random searches x 16 + 5 bests x 5
 # held-out seeds. Non-learners cost the 30-epoch cap (the original parameters' slowest seed took 30),
 # racing caps bred generations at twice the fewest epochs found so far. At 20 epochs per training
-# on average that is about 2,100 epochs (3,500 if every training runs to its cap): 44 core-hours at
-# 76 s per 4-worker epoch (the Intel Xeon VM, bench/RESULTS.md), 82-420 on this project's 2-core
+# on average that is about 2,100 epochs (3,650 if every training runs to its cap): 44-77 core-hours
+# at 76 s per 4-worker epoch (the Intel Xeon VM, bench/RESULTS.md), 82-436 on this project's 2-core
 # AMD EPYC VMs, whose quiet epochs measured 140-430 s from one sitting to the next (PROVENANCE.md).
 # Precision fp32 for the whole study (no native bf16 on that VM; PROVENANCE.md).
 #
