@@ -4,6 +4,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from gaher import checkpoint
 from gaher.atomic import write_json_atomic
 from gaher.ga.population import initial_population
 from gaher.status import report, training
@@ -93,6 +94,31 @@ def test_a_ga_run_with_train_seeds_counts_each_seed_and_the_raced_off_ones(tmp_p
     assert "GA all FetchReach-v4 ga0: generations 0/2 assessed; trainings 3 done, 0 running, 8 left, " \
            "1 raced off" in text
     assert "stopped ga/all/FetchReach-v4/ga0/runs/gen000/ind001/seed0: epoch 2" in text
+
+
+def test_a_stopped_training_resumes_after_its_checkpoints_epoch_or_starts_again_without_one(tmp_path):
+    """The checkpoint (gaher.layout.checkpoint_file), not progress.csv, says where a rerun starts: a
+    rebuilt machine keeps the logged epochs but not the git-ignored checkpoints."""
+    directory = tmp_path / "ga" / "polyak_gamma" / "FetchPush-v4" / "ga0"
+    config = {"population_size": 3, "generations": 1, "searched": ["polyak", "gamma"], "seed": 0,
+              "train": {"task": "FetchPush-v4", "epochs": 5}}
+    population = initial_population(config)
+    write_json_atomic(directory / "config.json", population["config"])
+    write_json_atomic(directory / "gen000.json", population)
+    for ind in range(3):
+        _progress(directory / "runs" / "gen000" / f"ind00{ind}", [0.1] * 4, seconds_per_epoch=360.0)
+    saved = tmp_path / "checkpoints" / "ga" / "polyak_gamma" / "FetchPush-v4" / "ga0" / "runs" / "gen000"
+    # Killed after progress.csv's epoch 4 was written and before its checkpoint was: that is epoch 3's.
+    checkpoint.save(saved / "ind000.npz", {"progress": {"epoch": 3}}, {})
+    (saved / "ind002.npz").write_bytes(b"half a zip")
+    text = report(tmp_path)
+    base = "stopped ga/polyak_gamma/FetchPush-v4/ga0/runs/gen000"
+    logged = "epoch 4, last test success 0.100, 360 s/epoch"
+    assert f"{base}/ind000: {logged}; resumes after epoch 3 from ind000.npz" in text
+    assert f"{base}/ind001: {logged}; no checkpoint: starts again at epoch 1" in text
+    assert f"{base}/ind002: epoch 4" in text and "its checkpoint is unreadable" in text
+    # Left: 2 epochs after ind000's checkpoint, 5 each for the other two: 12 x 360 s.
+    assert "360 s per epoch measured): 1.2 h of one core" in text
 
 
 def test_the_cli_prints_the_report(tmp_path):

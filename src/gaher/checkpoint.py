@@ -65,21 +65,39 @@ def save(path: str | Path, meta: Mapping[str, Any], arrays: Mapping[str, np.ndar
 
 def load(path: str | Path) -> Checkpoint:
     """The checkpoint in ``path``; CheckpointError (naming the file) if it is unreadable or not one."""
+    arrays = _read(path, members=None)
+    return Checkpoint(meta=_meta(path, arrays.pop(_META, None)), arrays=arrays)
+
+
+def read_meta(path: str | Path) -> dict[str, Any]:
+    """Only the ``meta`` of the checkpoint in ``path`` (the arrays stay on disk): what `gaher status`
+    reads to say where a stopped training resumes. CheckpointError as for load()."""
+    return _meta(path, _read(path, members=(_META,)).get(_META))
+
+
+def _read(path: str | Path, members: tuple[str, ...] | None) -> dict[str, np.ndarray]:
+    """The archive's members (all of them, or those of ``members`` it has)."""
     try:
         with np.load(path, allow_pickle=False) as archive:
-            arrays = {name: archive[name] for name in archive.files}
+            return {name: archive[name] for name in archive.files if members is None or name in members}
     except FileNotFoundError:
         raise CheckpointError(f"{path} does not exist") from None
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
         raise CheckpointError(f"{path} is unreadable (a truncated or damaged file?): {err}") from None
+
+
+def _meta(path: str | Path, member: np.ndarray | None) -> dict[str, Any]:
+    """The decoded ``meta`` member, refused unless it is this format's."""
+    if member is None:
+        raise CheckpointError(f"{path} is not a gaher checkpoint: it has no {_META!r}")
     try:
-        meta = json.loads(arrays.pop(_META).tobytes().decode("utf-8"))
-    except (KeyError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        meta = json.loads(member.tobytes().decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
         raise CheckpointError(f"{path} is not a gaher checkpoint: no readable {_META!r} ({err})") from None
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         found = meta.get("format") if isinstance(meta, dict) else None
         raise CheckpointError(f"{path} has checkpoint format {found!r}; this gaher reads {FORMAT!r}")
-    return Checkpoint(meta=meta, arrays=arrays)
+    return meta
 
 
 def check_matches(path: str | Path, checkpoint: Checkpoint, expected: Mapping[str, Any]) -> None:

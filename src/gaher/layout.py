@@ -72,6 +72,17 @@ GA_BEST_FILE = "best.json"
 evaluated) and assessed file (with fitnesses), and the run's best individual."""
 
 
+CHECKPOINTS = "checkpoints"
+"""Where a training's checkpoint lives: CHECKPOINTS/<run directory>.npz under the results directory,
+outside the run directory (which the rule clears and Snakemake deletes after a failure), so a
+killed training's rerun resumes from it; git ignores it (docs/workflow.md)."""
+
+
+def checkpoint_file(run_dir: str) -> str:
+    """The checkpoint of the training in ``run_dir`` (relative to the results directory)."""
+    return f"{CHECKPOINTS}/{PurePosixPath(run_dir)}.npz"
+
+
 class LayoutError(ValueError):
     """A path is not where the layout puts that kind of output; the message names it."""
 

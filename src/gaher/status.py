@@ -4,7 +4,9 @@ Reads only what the trainings and GA steps write (run.json, progress.csv after e
 GA's config.json, genNNN.json and genNNN.assessed.json, best.json, the training's lock file), so
 it works while Snakemake runs, after it was stopped, and on committed raw logs. A training is
 *running* while a process holds its run directory's lock (gaher.trainer), *stopped* when it has
-epochs but neither a run.json nor a lock holder (its rerun resumes from the checkpoint).
+epochs but neither a run.json nor a lock holder. A stopped training's rerun resumes after the epoch
+its checkpoint holds (gaher.layout.checkpoint_file), or starts again without one: git ignores the
+checkpoints, so a fresh clone or a rebuilt machine has none, and the report says which.
 Nothing here imports torch, MuJoCo or Snakemake.
 """
 
@@ -18,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from gaher import layout
+from gaher import checkpoint, layout
 from gaher.ga.config import evaluations_in_generation, train_seeds, validate_ga_config
 from gaher.records import ENV_STEPS, FINE_TESTS_CSV, PROGRESS_CSV, RUN_JSON, TEST_SUCCESS, TRAIN_LOCK, WALL_S
 from gaher.tasks import get_task
@@ -26,8 +28,9 @@ from gaher.tasks import get_task
 
 @dataclass
 class Training:
-    """One run directory: its state, epochs so far, last test success, mean seconds per epoch and,
-    once finished, what it spent (env steps trained and tested, run.json's wall time)."""
+    """One run directory: its state, epochs so far, last test success, mean seconds per epoch, where a
+    stopped one resumes and, once finished, what it spent (env steps trained and tested, run.json's
+    wall time)."""
 
     path: Path
     state: str  # "done", "diverged", "error", "cached", "raced", "running", "stopped", "not started"
@@ -38,6 +41,9 @@ class Training:
     env_steps: int = 0
     test_env_steps: int = 0
     wall_s: float = 0.0
+    resumes_after: int = 0
+    """Stopped: the epoch its checkpoint was taken after (0: none, or unreadable; it starts again)."""
+    resume_note: str = ""
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -82,8 +88,20 @@ def _locked(run_dir: Path) -> bool:
     return False
 
 
-def training(run_dir: Path) -> Training:
-    """The state of one training from its directory's files."""
+def _resume_point(path: Path | None) -> tuple[int, str]:
+    """(epoch the checkpoint at ``path`` resumes after, a note saying so) for a stopped training."""
+    if path is None or not path.exists():
+        return 0, "no checkpoint: starts again at epoch 1"
+    try:
+        epoch = int(checkpoint.read_meta(path)["progress"]["epoch"])
+    except (checkpoint.CheckpointError, KeyError, TypeError, ValueError) as err:
+        # gaher.trainer ignores such a file and starts at epoch 0.
+        return 0, f"its checkpoint is unreadable ({err}): starts again at epoch 1"
+    return epoch, f"resumes after epoch {epoch} from {path.name}"
+
+
+def training(run_dir: Path, checkpoint_path: Path | None = None) -> Training:
+    """The state of one training from its directory's files and, if stopped, its checkpoint's."""
     epochs, last, per_epoch, env_steps = _progress(run_dir)
     record_path = run_dir / RUN_JSON
     if record_path.exists():
@@ -102,7 +120,14 @@ def training(run_dir: Path) -> Training:
             return Training(run_dir, "error", epochs, last, per_epoch)
     if _locked(run_dir):
         return Training(run_dir, "running", epochs, last, per_epoch)
-    return Training(run_dir, "stopped" if epochs else "not started", epochs, last, per_epoch)
+    if not epochs:
+        return Training(run_dir, "not started")
+    resumes_after, note = _resume_point(checkpoint_path)
+    return Training(run_dir, "stopped", epochs, last, per_epoch, resumes_after=resumes_after, resume_note=note)
+
+
+def _checkpoint(results_dir: Path, run_dir: Path) -> Path:
+    return results_dir / layout.checkpoint_file(run_dir.relative_to(results_dir).as_posix())
 
 
 @dataclass
@@ -117,8 +142,9 @@ class GARun:
     searched: list[str]
 
 
-def ga_run(directory: Path) -> GARun:
-    """A GA run from its config.json, generation files, training directories and best.json."""
+def ga_run(directory: Path, results_dir: Path) -> GARun:
+    """A GA run (under ``results_dir``) from its config.json, generation files, training directories,
+    checkpoints and best.json."""
     config = validate_ga_config(json.loads((directory / layout.GA_CONFIG_FILE).read_text()))
     planned = config["generations"]
     assessed = sum((directory / layout.ga_assessed_file(g)).exists() for g in range(planned))
@@ -137,7 +163,7 @@ def ga_run(directory: Path) -> GARun:
             if ind["evaluation"] != "train":
                 continue
             for run_dir in layout.ga_individual_dirs(g, ind["index"], config.get("train_seeds")):
-                state = training(directory / run_dir)
+                state = training(directory / run_dir, _checkpoint(results_dir, directory / run_dir))
                 trainings.append(state)
                 left += state.state in ("not started", "stopped", "running")
     for g in range(planned - 1, -1, -1):
@@ -166,6 +192,13 @@ def _hours(seconds: float) -> str:
     return f"{seconds / 3600:.1f} h"
 
 
+def _unfinished_line(t: Training, results_dir: Path) -> str:
+    """A running or stopped training: how far it got and, stopped, where its rerun starts."""
+    line = (f"  {t.state} {t.path.relative_to(results_dir)}: epoch {t.epochs}, last test success "
+            f"{_fmt(t.last_success)}, {_fmt(t.seconds_per_epoch, '{:.0f}')} s/epoch")
+    return f"{line}; {t.resume_note}" if t.state == "stopped" else line
+
+
 def report(results_dir: Path) -> str:
     """The status text of a results directory (empty or missing: says so)."""
     lines: list[str] = [f"gaher status {results_dir}"]
@@ -177,7 +210,7 @@ def report(results_dir: Path) -> str:
     seconds_left = 0.0
     known_rate = False
     for directory in ga_dirs:
-        run = ga_run(directory)
+        run = ga_run(directory, results_dir)
         experiment, task, seed = layout.parse_ga_run(directory)
         done = [t for t in run.trainings if t.state in ("done", "diverged")]
         running = [t for t in run.trainings if t.state == "running"]
@@ -197,15 +230,15 @@ def report(results_dir: Path) -> str:
             lines.append(f"  best so far: {run.best['id']} ({params}), epochs to threshold "
                          f"{_fmt(run.best.get('epochs_to_threshold'), '{}')}")
         for t in [*running, *(t for t in run.trainings if t.state == "stopped")]:
-            lines.append(f"  {t.state} {t.path.relative_to(results_dir)}: epoch {t.epochs}, "
-                         f"last test success {_fmt(t.last_success)}, {_fmt(t.seconds_per_epoch, '{:.0f}')} s/epoch")
+            lines.append(_unfinished_line(t, results_dir))
         if rates:
             known_rate = True
             rate = sum(rates) / len(rates)
-            started = sum(max(run.cap - t.epochs, 0) for t in run.trainings if t.state in ("running", "stopped"))
+            started = sum(max(run.cap - (t.epochs if t.state == "running" else t.resumes_after), 0)
+                          for t in run.trainings if t.state in ("running", "stopped"))
             unstarted = run.trainings_left - len([t for t in run.trainings if t.state in ("running", "stopped")])
             seconds_left += rate * (started + unstarted * run.cap)
-    compare = [training(p) for p in _runs_under(results_dir)]
+    compare = [training(p, _checkpoint(results_dir, p)) for p in _runs_under(results_dir)]
     if compare:
         by_state: dict[str, int] = {}
         for t in compare:
@@ -213,8 +246,7 @@ def report(results_dir: Path) -> str:
         lines.append("trainings under runs/: " + ", ".join(f"{n} {s}" for s, n in sorted(by_state.items())))
         for t in compare:
             if t.state in ("running", "stopped"):
-                lines.append(f"  {t.state} {t.path.relative_to(results_dir)}: epoch {t.epochs}, "
-                             f"last test success {_fmt(t.last_success)}, {_fmt(t.seconds_per_epoch, '{:.0f}')} s/epoch")
+                lines.append(_unfinished_line(t, results_dir))
     if not ga_dirs and not compare:
         lines.append("  nothing has run yet")
     if known_rate:

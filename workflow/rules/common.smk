@@ -31,7 +31,7 @@ from gaher.layout import STUDY, STUDY_FIGURE_INPUTS, STUDY_TABLE_INPUTS, STUDY_T
 from gaher.layout import GA_ASSESSED_FILE, GA_BEST_FILE, GA_CONFIG_FILE, GA_POPULATION_FILE, family_table
 from gaher.layout import GA_TRAINING, RANDOM_SEARCH, RUN_FAMILIES, TAU_SWEEP, TAU_SWEEP_RUN
 from gaher.layout import ga_assessed_file, ga_individual_dirs, ga_population_file, ga_seed_training_dir
-from gaher.layout import ga_variant, polyak_dir
+from gaher.layout import checkpoint_file, ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
 from gaher.records import PROGRESS_CSV, RUN_JSON, RecordError, check_run_files
 from gaher.analysis.numbers import REPORT_PARTS, part_flag
@@ -205,9 +205,9 @@ def run_dir(wildcards, output):
 
 
 def checkpoint_of(wildcards, output):
-    """R/checkpoints/<run dir>.npz: outside the run directory, which the rule clears and Snakemake
-    deletes after a failure, and not an output, so a killed training's rerun resumes from it."""
-    return f"{res('checkpoints', os.path.relpath(os.path.dirname(output[0]), R))}.npz"
+    """The training's checkpoint (gaher.layout.checkpoint_file): not an output, so a killed
+    training's rerun resumes from it."""
+    return res(checkpoint_file(os.path.relpath(os.path.dirname(output[0]), R)))
 
 
 def ga_config_params(wildcards):
