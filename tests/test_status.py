@@ -27,6 +27,15 @@ def _finished(run_dir: Path, success: list[float], status: str = "ok", cap: int 
                                              "epochs_run": len(success), "config": config})
 
 
+def _ga_run(root: Path, experiment: str, config: dict) -> tuple[Path, dict]:
+    """GA run 0 of ``config`` under root/ga/<experiment>/<task>: its config.json and generation 0."""
+    directory = root / "ga" / experiment / config["train"]["task"] / "ga0"
+    population = initial_population({"searched": ["polyak", "gamma"], "seed": 0, **config})
+    write_json_atomic(directory / "config.json", population["config"])
+    write_json_atomic(directory / "gen000.json", population)
+    return directory, population
+
+
 def test_an_empty_or_missing_tree_says_nothing_has_run(tmp_path):
     assert "nothing has run" in report(tmp_path / "missing")
     assert "nothing has run yet" in report(tmp_path)
@@ -50,12 +59,8 @@ def test_finished_running_stopped_and_diverged_trainings_of_a_comparison(tmp_pat
 
 
 def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path):
-    directory = tmp_path / "ga" / "polyak_gamma" / "FetchPush-v4" / "ga0"
-    config = {"population_size": 3, "generations": 2, "searched": ["polyak", "gamma"], "seed": 0,
-              "train": {"task": "FetchPush-v4", "epochs": 5}}
-    population = initial_population(config)
-    write_json_atomic(directory / "config.json", population["config"])
-    write_json_atomic(directory / "gen000.json", population)
+    directory, population = _ga_run(tmp_path, "polyak_gamma", {
+        "population_size": 3, "generations": 2, "train": {"task": "FetchPush-v4", "epochs": 5}})
     _finished(directory / "runs" / "gen000" / "ind000", [0.5, 0.9])
     (directory / "runs" / "gen000" / "ind000" / "fine_tests.csv").write_text("a,b\n1,2\n3,4\n5,6\n")
     _progress(directory / "runs" / "gen000" / "ind001", [0.1, 0.2])
@@ -72,19 +77,17 @@ def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path
     # 10 rollouts x 2 workers x 2 episodes of 50 steps; its run.json's wall time.
     assert ("spent: 1 training finished (1 reached the threshold), 200 env steps trained, 10,000 in tests, "
             "25 s of training wall time") in text
-    # 1 stopped at epoch 2 of 5, 1 not started, 3 of generation 1: (3 + 5 + 3 x 5) epochs x 10 s.
+    # 1 stopped at epoch 2 of 5 with no checkpoint (all 5 again), 1 not started, 3 of generation 1:
+    # (5 + 5 + 3 x 5) epochs x 10 s.
     assert "10 s per epoch measured): 0.1 h of one core" in text
 
 
 def test_a_ga_run_with_train_seeds_counts_each_seed_and_the_raced_off_ones(tmp_path):
     """train_seeds: one training per individual and seed (runs/genNNN/indMMM/seed<S>); a raced stub
     is neither done nor left."""
-    directory = tmp_path / "ga" / "all" / "FetchReach-v4" / "ga0"
-    config = {"population_size": 2, "generations": 2, "searched": ["polyak", "gamma"], "seed": 0,
-              "train_seeds": [0, 1, 2], "fitness": "mean_epochs", "train": {"task": "FetchReach-v4", "epochs": 5}}
-    population = initial_population(config)
-    write_json_atomic(directory / "config.json", population["config"])
-    write_json_atomic(directory / "gen000.json", population)
+    directory, _ = _ga_run(tmp_path, "all", {
+        "population_size": 2, "generations": 2, "train_seeds": [0, 1, 2], "fitness": "mean_epochs",
+        "train": {"task": "FetchReach-v4", "epochs": 5}})
     for seed in (0, 1, 2):
         _finished(directory / "runs" / "gen000" / "ind000" / f"seed{seed}", [0.9])
     _progress(directory / "runs" / "gen000" / "ind001" / "seed0", [0.1, 0.2])
@@ -99,12 +102,8 @@ def test_a_ga_run_with_train_seeds_counts_each_seed_and_the_raced_off_ones(tmp_p
 def test_a_stopped_training_resumes_after_its_checkpoints_epoch_or_starts_again_without_one(tmp_path):
     """The checkpoint (gaher.layout.checkpoint_file), not progress.csv, says where a rerun starts: a
     rebuilt machine keeps the logged epochs but not the git-ignored checkpoints."""
-    directory = tmp_path / "ga" / "polyak_gamma" / "FetchPush-v4" / "ga0"
-    config = {"population_size": 3, "generations": 1, "searched": ["polyak", "gamma"], "seed": 0,
-              "train": {"task": "FetchPush-v4", "epochs": 5}}
-    population = initial_population(config)
-    write_json_atomic(directory / "config.json", population["config"])
-    write_json_atomic(directory / "gen000.json", population)
+    directory, _ = _ga_run(tmp_path, "polyak_gamma", {
+        "population_size": 3, "generations": 1, "train": {"task": "FetchPush-v4", "epochs": 5}})
     for ind in range(3):
         _progress(directory / "runs" / "gen000" / f"ind00{ind}", [0.1] * 4, seconds_per_epoch=360.0)
     saved = tmp_path / "checkpoints" / "ga" / "polyak_gamma" / "FetchPush-v4" / "ga0" / "runs" / "gen000"
