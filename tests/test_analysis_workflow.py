@@ -87,20 +87,23 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
     assert "FetchPush-v4 | original (baselines)" in epochs and "FetchPush-v4 | paper's Table 1 (GA-found)" in epochs
 
 
-@pytest.mark.parametrize("arm", ["plain", "race", "fine"])
-def test_each_ga_study_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm):
-    """config/ga_study/logs.yaml over a copy of an arm's committed raw logs: analysis jobs only, and
-    the tables the study's table is made from come out as committed, byte for byte."""
+@pytest.mark.parametrize(("arm", "arm_configs"), [
+    ("ga_study/plain", ["ga_study/plain", "ga_study/logs"]),
+    ("ga_study/race", ["ga_study/plain", "ga_study/race", "ga_study/logs"]),  # race and fine are overlays of plain
+    ("ga_study/fine", ["ga_study/plain", "ga_study/fine", "ga_study/logs"]),
+    ("tournament/paper_ga", ["tournament/paper_ga", "tournament/logs"]),
+])
+def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm, arm_configs):
+    """A logs overlay over a copy of an arm's committed raw logs (symbolic links followed): analysis
+    jobs only, and the tables the study's table is made from come out as committed, byte for byte."""
     wf = copy_workflow(tmp_path / "wf")
-    committed = REPO / "results" / "ga_study" / arm
-    results = tmp_path / f"{arm} results"
+    committed = REPO / "results" / arm
+    results = tmp_path / f"{arm.replace('/', ' ')} results"
     for raw in ("ga", "runs"):
         shutil.copytree(committed / raw, results / raw)
     override = tmp_path / "here.yaml"
     override.write_text(f"results_dir: {results}\n")
-    arm_configs = ["plain"] if arm == "plain" else ["plain", arm]  # race and fine are overlays of plain
-    configs = [*(str(wf / f"config/ga_study/{c}.yaml") for c in arm_configs), str(wf / "config/ga_study/logs.yaml"),
-               str(override)]
+    configs = [*(str(wf / f"config/{c}.yaml") for c in arm_configs), str(override)]
     planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
     assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
     snakemake(wf, "--configfile", *configs, "--omit-from", "paper_pdf")
