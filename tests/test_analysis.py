@@ -555,6 +555,35 @@ def test_the_reached_share_figure_fits_a_legend_of_many_variants_in_one_panel():
     assert "GA over polyak, gamma, run 2 (2 seeds)" in labels and "random search, run 1 (2 seeds)" in labels
 
 
+def test_ga_runs_with_equal_fitness_stay_apart_and_the_legend_leaves_the_lines_free():
+    # The GA study's fine arm: GA runs 1 and 2, every fitness 0, drew one line; run 0's fitness of
+    # 1 / 600 env steps gives the widest tick labels.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from gaher.analysis import plots
+
+    progress = pd.DataFrame([{"experiment": layout.ALL_SIX, "task": "FetchReach-v4", "ga_seed": s, "generation": g,
+                              "best_so_far": 1 / 600 if s == 0 else 0.0, "population_mean_fitness": 0.0}
+                             for s in range(3) for g in range(4)])
+    # A scale note of ten lines squeezed the panel until its y ticks changed after the layout was made.
+    fig = plots.plot_ga_progress(progress, "a long scale note, " * 10)
+    ax = fig.axes[0]
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    xs = [tuple(lines[f"run {s}: best so far"].get_xdata()) for s in range(3)]
+    assert len(set(xs)) == 3  # the same fitnesses, three visible lines
+    assert all(abs(x - g) < 0.5 for run in xs for g, x in enumerate(run))  # still at their generation
+    assert len({lines[f"run {s}: best so far"].get_marker() for s in range(3)}) == 3
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    fig.draw(renderer)
+    legend = ax.get_legend().get_window_extent(renderer)
+    assert legend.y1 < ax.get_window_extent(renderer).y0  # below the panel, not on its lines
+    for artist in (ax.get_legend(), ax.xaxis.label, ax.yaxis.label):
+        box = artist.get_window_extent(renderer)
+        assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1 and fig.bbox.y0 <= box.y0, artist
+    labels = [text.get_text() for text in ax.get_legend().get_texts()]
+    assert labels[:3] == [f"run {s}: best so far" for s in range(3)]  # one column of bests
+
+
 def test_a_curve_of_one_epoch_is_drawn_as_a_marked_point():
     # Every seed reached the threshold in its first epoch: a line of one point would be invisible.
     from matplotlib.figure import Figure

@@ -58,7 +58,7 @@ def _grid(n_rows: int, n_cols: int, legend_rows: int = 0) -> tuple[Figure, list[
     return fig, [list(row) for row in axes]
 
 
-def _task_panels(tasks: Sequence[str], legend_rows: int = 0) -> tuple[Figure, list[Axes]]:
+def _task_panels(tasks: Sequence[object], legend_rows: int = 0) -> tuple[Figure, list[Axes]]:
     """A grid of up to three columns with one panel per task (in order); spare panels are blank."""
     n_cols = min(len(tasks), 3)
     fig, axes = _grid(-(-len(tasks) // n_cols), n_cols, legend_rows)
@@ -239,32 +239,51 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure
 
 def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
     """Beyond the paper: best-so-far and population-mean fitness per generation, one panel per
-    GA experiment and task, one colour per GA run."""
+    GA experiment and task, one colour and marker per GA run.
+
+    GA runs often share a best-so-far (every fitness 0, or the same epochs): each run's points sit
+    slightly beside the generation, as in ``plot_ga_study``, so that equal lines stay apart, and
+    the legend sits below its panel rather than on the lines.
+    """
     title = "GA progress"
     if progress.empty:
         return _empty(title, scale_note)
     panels = sorted(progress.groupby(["experiment", "task"]).groups)
-    n_cols = min(len(panels), 3)
-    fig, axes = _grid(-(-len(panels) // n_cols), n_cols)
-    flat = [ax for row in axes for ax in row]
-    for ax, (experiment, task) in zip(flat, panels, strict=False):
+    runs_per_panel = int(progress.groupby(["experiment", "task"])["ga_seed"].nunique().max())
+    # Two rows more than the legend's: its frame and the gap below the x label, which a three-line
+    # title and a four-line scale note would otherwise squeeze out (the y label is then cut off).
+    fig, flat = _task_panels(panels, legend_rows=runs_per_panel)
+    for ax, (experiment, task) in zip(flat, panels, strict=True):
         frame = progress[(progress["experiment"] == experiment) & (progress["task"] == task)]
-        for i, (ga_seed, run) in enumerate(frame.groupby("ga_seed", sort=True)):
-            color = f"C{i % 10}"
-            ax.plot(run["generation"], run["best_so_far"], color=color, label=f"GA run {ga_seed}: best so far")
-            ax.plot(run["generation"], run["population_mean_fitness"], color=color, linestyle=":",
-                    label=f"GA run {ga_seed}: population mean")
+        seeds = sorted(frame["ga_seed"].unique())
+        bests, means = [], []
+        for i, ga_seed in enumerate(seeds):
+            run = frame[frame["ga_seed"] == ga_seed].sort_values("generation")
+            x = run["generation"] + _GA_RUN_OFFSET * (i - (len(seeds) - 1) / 2)
+            style = {"color": f"C{i % 10}", "marker": _GA_RUN_MARKERS[i % len(_GA_RUN_MARKERS)], "markersize": 4}
+            bests += ax.plot(x, run["best_so_far"], label=f"run {ga_seed}: best so far", **style)
+            means += ax.plot(x, run["population_mean_fitness"], linestyle=":",
+                             label=f"run {ga_seed}: population mean", **style)
         ax.set_title(f"{task}: {METHOD_LABELS.get(experiment, experiment)}", fontsize=10)
         ax.set_xlabel("generation")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-        ax.set_ylabel("fitness (1 / epochs to threshold)")
+        # Per ga.fitness: 1 / epochs (the paper), 1 / env steps or 1 / mean epochs to the threshold.
+        ax.set_ylabel("fitness (1 / time to threshold)")
+        # A fixed number of ticks: with 'auto', a panel squeezed by the legend below it got other
+        # (wider) tick labels after the layout was made, and the y label fell off the figure.
+        ax.yaxis.set_major_locator(MaxNLocator(nbins=6))
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=6, loc="best")
-    for ax in flat[len(panels):]:
-        ax.set_axis_off()
+        # Columns fill first: the best-so-far lines in the left one, the population means in the right.
+        ax.legend(handles=bests + means, fontsize=7, ncols=2, loc="upper center", bbox_to_anchor=(0.5, -0.2))
     runs = count_text(progress.groupby(["experiment", "task"])["ga_seed"].nunique())
-    _title(fig, f"{title}: fitness per generation, {runs} GA runs per panel (one training seed each)", scale_note)
+    _title(fig, f"{title}: fitness per generation, {runs} GA runs per panel (one training seed each; "
+           "each run's points set slightly apart)", scale_note)
     return fig
+
+
+_GA_RUN_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+_GA_RUN_OFFSET = 0.06
+"""Generations between neighbouring GA runs' points in ``plot_ga_progress``."""
 
 
 _ARM_LINESTYLES = ("-", (0, (5, 3)), (0, (1, 2)), "-.")
