@@ -3,8 +3,8 @@
 # parameters that reach 0.85 sooner than the original ones on held-out seeds, and does it beat
 # random search at the same number of trainings? Run with:
 #   snakemake --cores 2 --configfile config/push_ga.yaml
-# From the committed raw logs alone (no training), once every run is committed: a logs overlay,
-# config/push_ga_logs.yaml, as hard_tasks and ga_study have (not written yet: the study is under way).
+# From the committed raw logs alone (no training), once every run is committed (the study is under
+# way: not yet), add the logs overlay: --configfile config/push_ga.yaml config/logs.yaml
 #
 # Budget (results/push_ga/PROVENANCE.md): 3 GA runs x 16 planned trainings (6 + 5 + 5: one elite
 # per bred generation is served by the fitness cache) + 2 random searches x 16 + 5 bests x 5

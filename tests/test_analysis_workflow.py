@@ -88,10 +88,10 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
 
 
 @pytest.mark.parametrize(("arm", "arm_configs"), [
-    ("ga_study/plain", ["ga_study/plain", "ga_study/logs"]),
-    ("ga_study/race", ["ga_study/plain", "ga_study/race", "ga_study/logs"]),  # race and fine are overlays of plain
-    ("ga_study/fine", ["ga_study/plain", "ga_study/fine", "ga_study/logs"]),
-    ("tournament/paper_ga", ["tournament/paper_ga", "tournament/logs"]),
+    ("ga_study/plain", ["ga_study/plain", "logs"]),
+    ("ga_study/race", ["ga_study/plain", "ga_study/race", "logs"]),  # race and fine are overlays of plain
+    ("ga_study/fine", ["ga_study/plain", "ga_study/fine", "logs"]),
+    ("tournament/paper_ga", ["tournament/paper_ga", "logs"]),
 ])
 def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm, arm_configs):
     """A logs overlay over a copy of an arm's committed raw logs (symbolic links followed): analysis

@@ -1,6 +1,6 @@
 # The GA study's table and figure across its arms (docs/ga.md, "The GA study"), from the arms'
 # tables alone: first each arm's own run (its config, or from its committed raw logs with
-# config/ga_study/logs.yaml; results/ga_study/PROVENANCE.md), then
+# config/logs.yaml; results/ga_study/PROVENANCE.md), then
 #   snakemake --cores 1 --configfile config/ga_study/study.yaml
 # writes results/ga_study/study.{csv,md,png,pdf}. It trains nothing and has no run of its own.
 results_dir: results/ga_study
