@@ -250,8 +250,6 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
         return _empty(title, scale_note)
     panels = sorted(progress.groupby(["experiment", "task"]).groups)
     runs_per_panel = int(progress.groupby(["experiment", "task"])["ga_seed"].nunique().max())
-    # Two rows more than the legend's: its frame and the gap below the x label, which a three-line
-    # title and a four-line scale note would otherwise squeeze out (the y label is then cut off).
     fig, flat = _task_panels(panels, legend_rows=runs_per_panel)
     for ax, (experiment, task) in zip(flat, panels, strict=True):
         frame = progress[(progress["experiment"] == experiment) & (progress["task"] == task)]
@@ -259,7 +257,7 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
         bests, means = [], []
         for i, ga_seed in enumerate(seeds):
             run = frame[frame["ga_seed"] == ga_seed].sort_values("generation")
-            x = run["generation"] + _GA_RUN_OFFSET * (i - (len(seeds) - 1) / 2)
+            x = run["generation"] + _beside(i, len(seeds), _GA_RUN_OFFSET)
             style = {"color": f"C{i % 10}", "marker": _GA_RUN_MARKERS[i % len(_GA_RUN_MARKERS)], "markersize": 4}
             bests += ax.plot(x, run["best_so_far"], label=f"run {ga_seed}: best so far", **style)
             means += ax.plot(x, run["population_mean_fitness"], linestyle=":",
@@ -279,6 +277,11 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
     _title(fig, f"{title}: fitness per generation, {runs} GA runs per panel (one training seed each; "
            "each run's points set slightly apart)", scale_note)
     return fig
+
+
+def _beside(i: int, n: int, step: float) -> float:
+    """Offset of the i-th of n points drawn side by side, ``step`` apart and centred on 0."""
+    return step * (i - (n - 1) / 2)
 
 
 _GA_RUN_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
@@ -302,7 +305,7 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
     for i, arm in enumerate(arms):
         runs = spent[spent["arm"] == arm]
         # Side by side rather than on top of each other: GA runs that spent the same show as many dots.
-        offsets = [0.08 * (j - (len(runs) - 1) / 2) for j in range(len(runs))]
+        offsets = [_beside(j, len(runs), 0.08) for j in range(len(runs))]
         ax_spent.scatter([i + o for o in offsets], runs["env_steps_trained"], color=f"C{i % 10}", zorder=3)
         ax_spent.hlines(runs["env_steps_trained"].mean(), i - 0.3, i + 0.3, color=f"C{i % 10}")
     ax_spent.set_xticks(range(len(arms)), arms)
