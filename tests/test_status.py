@@ -7,7 +7,7 @@ from pathlib import Path
 from gaher import checkpoint
 from gaher.atomic import write_json_atomic
 from gaher.ga.population import initial_population
-from gaher.status import report, training
+from gaher.status import report, training, trainings_table
 from gaher.trainer import _exclusive, progress_csv
 
 
@@ -120,7 +120,31 @@ def test_a_stopped_training_resumes_after_its_checkpoints_epoch_or_starts_again_
     assert "360 s per epoch measured): 1.2 h of one core" in text
 
 
+def test_the_trainings_table_has_a_row_per_training_and_none_for_a_cached_individual(tmp_path):
+    directory, population = _ga_run(tmp_path, "polyak_gamma", {
+        "population_size": 3, "generations": 2, "train": {"task": "FetchPush-v4", "epochs": 5}})
+    _finished(directory / "runs" / "gen000" / "ind000", [0.5, 0.9, 0.8875])
+    _progress(directory / "runs" / "gen000" / "ind001", [0.1, 0.2])
+    served = [{**ind, "evaluation": "cache" if ind["index"] == 0 else "train"} for ind in population["individuals"]]
+    write_json_atomic(directory / "gen001.json", {**population, "generation": 1, "individuals": served})
+    _finished(directory / "runs" / "gen001" / "ind002", [0.1, 0.2, 0.3, 0.4, 0.3125])
+    lines = trainings_table(tmp_path).splitlines()
+    params = [f"polyak {ind['params']['polyak']}, gamma {ind['params']['gamma']}" for ind in population["individuals"]]
+    run = "polyak_gamma FetchPush-v4 ga0"
+    assert lines[2:] == [
+        f"| {run} | 0 | 0 | {params[0]} | done | 3 | 2 | 0.9000 / 0.8875 | 10 |",
+        f"| {run} | 0 | 1 | {params[1]} | stopped | 2 | - | 0.2000 / 0.2000 | 10 |",
+        f"| {run} | 0 | 2 | {params[2]} | not started | 0 | - | - / - | - |",
+        f"| {run} | 1 | 1 | {params[1]} | not started | 0 | - | - / - | - |",
+        f"| {run} | 1 | 2 | {params[2]} | done | 5 | - | 0.4000 / 0.3125 | 10 |",
+    ]
+    assert trainings_table(tmp_path / "missing") == f"no GA run under {tmp_path / 'missing'}"
+
+
 def test_the_cli_prints_the_report(tmp_path):
     done = subprocess.run([sys.executable, "-m", "gaher", "status", str(tmp_path)], capture_output=True, text=True,
                           timeout=60)
     assert done.returncode == 0 and "nothing has run yet" in done.stdout
+    done = subprocess.run([sys.executable, "-m", "gaher", "status", str(tmp_path), "--trainings"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and done.stdout.endswith(f"no GA run under {tmp_path}\n")

@@ -158,15 +158,19 @@ def status_main(argv: list[str]) -> int:
     """``gaher status [RESULTS_DIR] [--watch SECONDS]``: a study's progress from its files."""
     import time
 
-    from gaher.status import report
+    from gaher.status import report, trainings_table
 
     parser = argparse.ArgumentParser(prog="gaher status", description="How far a study has got: GA generations, "
                                      "trainings done / running / left, best so far, time left (gaher.status).")
     parser.add_argument("results_dir", nargs="?", type=Path, default=Path("results/local"))
     parser.add_argument("--watch", type=float, default=None, metavar="SECONDS", help="print again every SECONDS")
+    parser.add_argument("--trainings", action="store_true",
+                        help="then a Markdown table of every GA training: parameters, state, epochs, test success")
     args = parser.parse_args(argv)
     while True:
         print(report(args.results_dir), flush=True)
+        if args.trainings:
+            print(f"\n{trainings_table(args.results_dir)}", flush=True)
         if args.watch is None:
             return 0
         time.sleep(args.watch)

@@ -199,6 +199,38 @@ def _unfinished_line(t: Training, results_dir: Path) -> str:
     return f"{line}; {t.resume_note}" if t.state == "stopped" else line
 
 
+def trainings_table(results_dir: Path) -> str:
+    """A Markdown table of every training of every GA run under ``results_dir``, in generation and
+    index order: its searched parameters, state, epochs, the epoch it reached the threshold at, best and
+    last test success and mean seconds per epoch, so that a study's notes can quote the files rather
+    than copy numbers by hand. Individuals the fitness cache served have no training and no row."""
+    ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob(f"*/*/ga*/{layout.GA_CONFIG_FILE}"))
+    header = ["GA run", "generation", "individual", "searched", "state", "epochs", "reached at",
+              "best / last test success", "mean s/epoch"]
+    rows = [header, ["---"] * len(header)]
+    for directory in ga_dirs:
+        experiment, task, seed = layout.parse_ga_run(directory)
+        config = json.loads((directory / layout.GA_CONFIG_FILE).read_text())
+        for g in range(int(config["generations"])):
+            population = directory / layout.ga_population_file(g)
+            if not population.exists():
+                continue
+            for ind in json.loads(population.read_text())["individuals"]:
+                if ind["evaluation"] != "train":
+                    continue
+                searched = ", ".join(f"{k} {ind['params'][k]}" for k in config["searched"])
+                for run_dir in layout.ga_individual_dirs(g, ind["index"], config.get("train_seeds")):
+                    t = training(directory / run_dir, _checkpoint(results_dir, directory / run_dir))
+                    successes = [float(r[TEST_SUCCESS]) for r in _rows(directory / run_dir / PROGRESS_CSV)]
+                    best = _fmt(max(successes), "{:.4f}") if successes else "-"
+                    rows.append([f"{experiment} {task} ga{seed}", str(g), str(ind["index"]), searched, t.state,
+                                 str(t.epochs), _fmt(t.epochs_to_threshold, "{}"),
+                                 f"{best} / {_fmt(t.last_success, '{:.4f}')}", _fmt(t.seconds_per_epoch, "{:.0f}")])
+    if len(rows) == 2:
+        return f"no GA run under {results_dir}"
+    return "\n".join("| " + " | ".join(row) + " |" for row in rows)
+
+
 def report(results_dir: Path) -> str:
     """The status text of a results directory (empty or missing: says so)."""
     lines: list[str] = [f"gaher status {results_dir}"]
