@@ -125,18 +125,19 @@ def test_the_trainings_table_has_a_row_per_training_and_none_for_a_cached_indivi
         "population_size": 3, "generations": 2, "train": {"task": "FetchPush-v4", "epochs": 5}})
     _finished(directory / "runs" / "gen000" / "ind000", [0.5, 0.9, 0.8875])
     _progress(directory / "runs" / "gen000" / "ind001", [0.1, 0.2])
-    served = [{**ind, "evaluation": "cache" if ind["index"] == 0 else "train"} for ind in population["individuals"]]
+    served = [{**ind, "evaluation": "cache" if ind["index"] == 0 else "train", "parents": ["g000-i00", "g000-i02"]}
+              for ind in population["individuals"]]
     write_json_atomic(directory / "gen001.json", {**population, "generation": 1, "individuals": served})
     _finished(directory / "runs" / "gen001" / "ind002", [0.1, 0.2, 0.3, 0.4, 0.3125])
     lines = trainings_table(tmp_path).splitlines()
     params = [f"polyak {ind['params']['polyak']}, gamma {ind['params']['gamma']}" for ind in population["individuals"]]
     run = "polyak_gamma FetchPush-v4 ga0"
     assert lines[2:] == [
-        f"| {run} | 0 | 0 | {params[0]} | done | 3 | 2 | 0.9000 / 0.8875 | 10 |",
-        f"| {run} | 0 | 1 | {params[1]} | stopped | 2 | - | 0.2000 / 0.2000 | 10 |",
-        f"| {run} | 0 | 2 | {params[2]} | not started | 0 | - | - / - | - |",
-        f"| {run} | 1 | 1 | {params[1]} | not started | 0 | - | - / - | - |",
-        f"| {run} | 1 | 2 | {params[2]} | done | 5 | - | 0.4000 / 0.3125 | 10 |",
+        f"| {run} | 0 | 0 | {params[0]} | random | done | 3 | 2 | 0.9000 / 0.8875 | 10 |",
+        f"| {run} | 0 | 1 | {params[1]} | random | stopped | 2 | - | 0.2000 / 0.2000 | 10 |",
+        f"| {run} | 0 | 2 | {params[2]} | random | not started | 0 | - | - / - | - |",
+        f"| {run} | 1 | 1 | {params[1]} | g000-i00 x g000-i02 | not started | 0 | - | - / - | - |",
+        f"| {run} | 1 | 2 | {params[2]} | g000-i00 x g000-i02 | done | 5 | - | 0.4000 / 0.3125 | 10 |",
     ]
     assert trainings_table(tmp_path / "missing") == f"no GA run under {tmp_path / 'missing'}"
 

@@ -201,11 +201,11 @@ def _unfinished_line(t: Training, results_dir: Path) -> str:
 
 def trainings_table(results_dir: Path) -> str:
     """A Markdown table of every training of every GA run under ``results_dir``, in generation and
-    index order: its searched parameters, state, epochs, the epoch it reached the threshold at, best and
-    last test success and mean seconds per epoch, so that a study's notes can quote the files rather
+    index order: its searched parameters, parents, state, epochs, the epoch it reached the threshold at,
+    best and last test success and mean seconds per epoch, so that a study's notes can quote the files rather
     than copy numbers by hand. Individuals the fitness cache served have no training and no row."""
     ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob(f"*/*/ga*/{layout.GA_CONFIG_FILE}"))
-    header = ["GA run", "generation", "individual", "searched", "state", "epochs", "reached at",
+    header = ["GA run", "generation", "individual", "searched", "parents", "state", "epochs", "reached at",
               "best / last test success", "mean s/epoch"]
     rows = [header, ["---"] * len(header)]
     for directory in ga_dirs:
@@ -219,11 +219,12 @@ def trainings_table(results_dir: Path) -> str:
                 if ind["evaluation"] != "train":
                     continue
                 searched = ", ".join(f"{k} {ind['params'][k]}" for k in config["searched"])
+                parents = " x ".join(ind["parents"]) or ind["origin"]
                 for run_dir in layout.ga_individual_dirs(g, ind["index"], config.get("train_seeds")):
                     t = training(directory / run_dir, _checkpoint(results_dir, directory / run_dir))
                     successes = [float(r[TEST_SUCCESS]) for r in _rows(directory / run_dir / PROGRESS_CSV)]
                     best = _fmt(max(successes), "{:.4f}") if successes else "-"
-                    rows.append([f"{experiment} {task} ga{seed}", str(g), str(ind["index"]), searched, t.state,
+                    rows.append([f"{experiment} {task} ga{seed}", str(g), str(ind["index"]), searched, parents, t.state,
                                  str(t.epochs), _fmt(t.epochs_to_threshold, "{}"),
                                  f"{best} / {_fmt(t.last_success, '{:.4f}')}", _fmt(t.seconds_per_epoch, "{:.0f}")])
     if len(rows) == 2:
