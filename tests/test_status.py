@@ -142,10 +142,32 @@ def test_the_trainings_table_has_a_row_per_training_and_none_for_a_cached_indivi
     assert trainings_table(tmp_path / "missing") == f"no GA run under {tmp_path / 'missing'}"
 
 
+def test_the_trainings_table_names_each_train_seed_and_skips_generations_not_bred(tmp_path):
+    """With train_seeds an individual has a row per seed, in seed order; a GA run's rows come in path
+    order (ga/all before ga/polyak_gamma); generations 1 and 2 have no file yet and no row."""
+    seeded, seeded_population = _ga_run(tmp_path, "all", {
+        "population_size": 2, "generations": 3, "train_seeds": [4, 1], "fitness": "mean_epochs",
+        "train": {"task": "FetchReach-v4", "epochs": 5}})
+    plain, _ = _ga_run(tmp_path, "polyak_gamma", {
+        "population_size": 2, "generations": 1, "train": {"task": "FetchPush-v4", "epochs": 5}})
+    _finished(seeded / "runs" / "gen000" / "ind001" / "seed1", [0.9])
+    _progress(plain / "runs" / "gen000" / "ind000", [0.1])
+    rows = [line.split(" | ")[:6] for line in trainings_table(tmp_path).splitlines()[2:]]
+    second = seeded_population["individuals"][1]["params"]
+    assert [row[:3] for row in rows] == [["| all FetchReach-v4 ga0", "0", "0 seed 4"],
+                                         ["| all FetchReach-v4 ga0", "0", "0 seed 1"],
+                                         ["| all FetchReach-v4 ga0", "0", "1 seed 4"],
+                                         ["| all FetchReach-v4 ga0", "0", "1 seed 1"],
+                                         ["| polyak_gamma FetchPush-v4 ga0", "0", "0"],
+                                         ["| polyak_gamma FetchPush-v4 ga0", "0", "1"]]
+    assert rows[3][3:] == [f"polyak {second['polyak']}, gamma {second['gamma']}", "random", "done"]
+    assert [row[5] for row in rows] == ["not started", "not started", "not started", "done", "stopped", "not started"]
+
+
 def test_the_cli_prints_the_report(tmp_path):
     done = subprocess.run([sys.executable, "-m", "gaher", "status", str(tmp_path)], capture_output=True, text=True,
                           timeout=60)
     assert done.returncode == 0 and "nothing has run yet" in done.stdout
     done = subprocess.run([sys.executable, "-m", "gaher", "status", str(tmp_path), "--trainings"],
                           capture_output=True, text=True, timeout=60)
-    assert done.returncode == 0 and done.stdout.endswith(f"no GA run under {tmp_path}\n")
+    assert done.returncode == 0 and done.stdout.endswith(f"nothing has run yet\n\nno GA run under {tmp_path}\n")

@@ -155,7 +155,7 @@ def config_main(argv: list[str]) -> int:
 
 
 def status_main(argv: list[str]) -> int:
-    """``gaher status [RESULTS_DIR] [--watch SECONDS]``: a study's progress from its files."""
+    """``gaher status [RESULTS_DIR] [--watch SECONDS] [--trainings]``: a study's progress from its files."""
     import time
 
     from gaher.status import report, trainings_table

@@ -16,6 +16,7 @@ import csv
 import fcntl
 import json
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -142,6 +143,22 @@ class GARun:
     searched: list[str]
 
 
+def _trained_dirs(directory: Path, config: dict[str, Any]) -> Iterator[tuple[int, dict[str, Any], str, int | None]]:
+    """(generation, individual, run directory, train seed or None) of every training that the bred
+    generations of a GA run ask for, in generation, index and seed order; individuals the fitness
+    cache serves have none, generations not bred yet are skipped."""
+    seeds = config.get("train_seeds")
+    for g in range(config["generations"]):
+        population = directory / layout.ga_population_file(g)
+        if not population.exists():
+            continue
+        for ind in json.loads(population.read_text())["individuals"]:
+            if ind["evaluation"] == "train":
+                run_dirs = layout.ga_individual_dirs(g, ind["index"], seeds)
+                for seed, run_dir in zip(seeds or [None], run_dirs, strict=True):
+                    yield g, ind, run_dir, seed
+
+
 def ga_run(directory: Path, results_dir: Path) -> GARun:
     """A GA run (under ``results_dir``) from its config.json, generation files, training directories,
     checkpoints and best.json."""
@@ -152,20 +169,14 @@ def ga_run(directory: Path, results_dir: Path) -> GARun:
     left = 0
     best = None
     for g in range(planned):
-        population = directory / layout.ga_population_file(g)
-        if not population.exists():
+        if not (directory / layout.ga_population_file(g)).exists():
             # Not bred yet: at most every evaluation trains on every seed (the cache may serve some,
             # racing may stop some).
             left += evaluations_in_generation(config, g) * len(train_seeds(config))
-            continue
-        individuals = json.loads(population.read_text())["individuals"]
-        for ind in individuals:
-            if ind["evaluation"] != "train":
-                continue
-            for run_dir in layout.ga_individual_dirs(g, ind["index"], config.get("train_seeds")):
-                state = training(directory / run_dir, _checkpoint(results_dir, directory / run_dir))
-                trainings.append(state)
-                left += state.state in ("not started", "stopped", "running")
+    for _, _, run_dir, _ in _trained_dirs(directory, config):
+        state = training(directory / run_dir, _checkpoint(results_dir, directory / run_dir))
+        trainings.append(state)
+        left += state.state in ("not started", "stopped", "running")
     for g in range(planned - 1, -1, -1):
         path = directory / layout.ga_assessed_file(g)
         if path.exists():
@@ -200,33 +211,28 @@ def _unfinished_line(t: Training, results_dir: Path) -> str:
 
 
 def trainings_table(results_dir: Path) -> str:
-    """A Markdown table of every training of every GA run under ``results_dir``, in generation and
-    index order: its searched parameters, parents, state, epochs, the epoch it reached the threshold at,
-    best and last test success and mean seconds per epoch, so that a study's notes can quote the files rather
-    than copy numbers by hand. Individuals the fitness cache served have no training and no row."""
+    """A Markdown table of every training of every GA run under ``results_dir`` (per GA run, in
+    generation, index and train-seed order): its searched parameters, parents (or its origin, such as
+    ``random`` or ``tpe``), state, epochs, the epoch it reached the threshold at, best and last test
+    success and mean seconds per epoch, so that a study's notes quote the files rather than copy
+    numbers by hand. Individuals the fitness cache served have no training and no row."""
     ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob(f"*/*/ga*/{layout.GA_CONFIG_FILE}"))
     header = ["GA run", "generation", "individual", "searched", "parents", "state", "epochs", "reached at",
               "best / last test success", "mean s/epoch"]
     rows = [header, ["---"] * len(header)]
     for directory in ga_dirs:
-        experiment, task, seed = layout.parse_ga_run(directory)
-        config = json.loads((directory / layout.GA_CONFIG_FILE).read_text())
-        for g in range(int(config["generations"])):
-            population = directory / layout.ga_population_file(g)
-            if not population.exists():
-                continue
-            for ind in json.loads(population.read_text())["individuals"]:
-                if ind["evaluation"] != "train":
-                    continue
-                searched = ", ".join(f"{k} {ind['params'][k]}" for k in config["searched"])
-                parents = " x ".join(ind["parents"]) or ind["origin"]
-                for run_dir in layout.ga_individual_dirs(g, ind["index"], config.get("train_seeds")):
-                    t = training(directory / run_dir, _checkpoint(results_dir, directory / run_dir))
-                    successes = [float(r[TEST_SUCCESS]) for r in _rows(directory / run_dir / PROGRESS_CSV)]
-                    best = _fmt(max(successes), "{:.4f}") if successes else "-"
-                    rows.append([f"{experiment} {task} ga{seed}", str(g), str(ind["index"]), searched, parents, t.state,
-                                 str(t.epochs), _fmt(t.epochs_to_threshold, "{}"),
-                                 f"{best} / {_fmt(t.last_success, '{:.4f}')}", _fmt(t.seconds_per_epoch, "{:.0f}")])
+        experiment, task, ga_seed = layout.parse_ga_run(directory)
+        config = validate_ga_config(json.loads((directory / layout.GA_CONFIG_FILE).read_text()))
+        for g, ind, run_dir, seed in _trained_dirs(directory, config):
+            t = training(directory / run_dir)
+            successes = [float(r[TEST_SUCCESS]) for r in _rows(directory / run_dir / PROGRESS_CSV)]
+            best = _fmt(max(successes), "{:.4f}") if successes else "-"
+            individual = str(ind["index"]) if seed is None else f"{ind['index']} seed {seed}"
+            rows.append([f"{experiment} {task} ga{ga_seed}", str(g), individual,
+                         ", ".join(f"{k} {ind['params'][k]}" for k in config["searched"]),
+                         " x ".join(ind["parents"]) or ind["origin"], t.state, str(t.epochs),
+                         _fmt(t.epochs_to_threshold, "{}"), f"{best} / {_fmt(t.last_success, '{:.4f}')}",
+                         _fmt(t.seconds_per_epoch, "{:.0f}")])
     if len(rows) == 2:
         return f"no GA run under {results_dir}"
     return "\n".join("| " + " | ".join(row) + " |" for row in rows)
