@@ -190,6 +190,11 @@ def ga_run(directory: Path, results_dir: Path) -> GARun:
                  list(config["searched"]))
 
 
+def _ga_dirs(results_dir: Path) -> list[Path]:
+    """GA run directories (those holding a config.json) under results_dir/ga, in path order."""
+    return sorted(p.parent for p in (results_dir / "ga").glob(f"*/*/ga*/{layout.GA_CONFIG_FILE}"))
+
+
 def _runs_under(root: Path) -> list[Path]:
     """Training directories (seed<k>) under root/runs."""
     return sorted(p for p in (root / "runs").glob("*/*/*/seed*") if p.is_dir())
@@ -216,7 +221,7 @@ def trainings_table(results_dir: Path) -> str:
     ``random`` or ``tpe``), state, epochs, the epoch it reached the threshold at, best and last test
     success and mean seconds per epoch, so that a study's notes quote the files rather than copy
     numbers by hand. Individuals the fitness cache served have no training and no row."""
-    ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob(f"*/*/ga*/{layout.GA_CONFIG_FILE}"))
+    ga_dirs = _ga_dirs(results_dir)
     header = ["GA run", "generation", "individual", "searched", "parents", "state", "epochs", "reached at",
               "best / last test success", "mean s/epoch"]
     rows = [header, ["---"] * len(header)]
@@ -245,7 +250,7 @@ def report(results_dir: Path) -> str:
         return "\n".join([*lines, "  no such directory: nothing has run"])
     rates = [t.seconds_per_epoch for p in _runs_under(results_dir)
              if (t := training(p)).seconds_per_epoch is not None]
-    ga_dirs = sorted(p.parent for p in (results_dir / "ga").glob(f"*/*/ga*/{layout.GA_CONFIG_FILE}"))
+    ga_dirs = _ga_dirs(results_dir)
     seconds_left = 0.0
     known_rate = False
     for directory in ga_dirs:
