@@ -37,6 +37,7 @@ class Training:
     state: str  # "done", "diverged", "error", "cached", "raced", "running", "stopped", "not started"
     epochs: int = 0
     last_success: float | None = None
+    best_success: float | None = None
     seconds_per_epoch: float | None = None
     epochs_to_threshold: int | None = None
     env_steps: int = 0
@@ -55,13 +56,16 @@ def _rows(path: Path) -> list[dict[str, str]]:
         return []
 
 
-def _progress(run_dir: Path) -> tuple[int, float | None, float | None, int]:
-    """(epochs logged, last test success, mean wall seconds per epoch, env steps) of progress.csv."""
+def _progress(run_dir: Path) -> tuple[dict[str, Any], int]:
+    """(Training's fields read off progress.csv: epochs logged, last and best test success, mean wall
+    seconds per epoch; env steps) of a run directory."""
     rows = _rows(run_dir / PROGRESS_CSV)
     if not rows:
-        return 0, None, None, 0
-    wall = float(rows[-1][WALL_S])
-    return len(rows), float(rows[-1][TEST_SUCCESS]), wall / len(rows), int(rows[-1][ENV_STEPS])
+        return {}, 0
+    successes = [float(row[TEST_SUCCESS]) for row in rows]
+    seen = {"epochs": len(rows), "last_success": successes[-1], "best_success": max(successes),
+            "seconds_per_epoch": float(rows[-1][WALL_S]) / len(rows)}
+    return seen, int(rows[-1][ENV_STEPS])
 
 
 def test_env_steps(run_dir: Path, record: dict[str, Any]) -> int:
@@ -103,28 +107,29 @@ def _resume_point(path: Path | None) -> tuple[int, str]:
 
 def training(run_dir: Path, checkpoint_path: Path | None = None) -> Training:
     """The state of one training from its directory's files and, if stopped, its checkpoint's."""
-    epochs, last, per_epoch, env_steps = _progress(run_dir)
+    seen, env_steps = _progress(run_dir)
     record_path = run_dir / RUN_JSON
     if record_path.exists():
         try:
             record: dict[str, Any] = json.loads(record_path.read_text())
         except (OSError, json.JSONDecodeError):
-            return Training(run_dir, "error", epochs, last, per_epoch)
+            return Training(run_dir, "error", **seen)
         status = record.get("status")
         state = {"ok": "done", "diverged": "diverged", "cached": "cached", "raced": "raced"}.get(status, "error")
         if state not in ("done", "diverged"):
-            return Training(run_dir, state, epochs, last, per_epoch)
+            return Training(run_dir, state, **seen)
         try:
-            return Training(run_dir, state, epochs, last, per_epoch, record.get("epochs_to_threshold"),
-                            env_steps, test_env_steps(run_dir, record), record[WALL_S])
+            return Training(run_dir, state, **seen, epochs_to_threshold=record.get("epochs_to_threshold"),
+                            env_steps=env_steps, test_env_steps=test_env_steps(run_dir, record),
+                            wall_s=record[WALL_S])
         except (KeyError, TypeError):  # not a run.json gaher.trainer wrote
-            return Training(run_dir, "error", epochs, last, per_epoch)
+            return Training(run_dir, "error", **seen)
     if _locked(run_dir):
-        return Training(run_dir, "running", epochs, last, per_epoch)
-    if not epochs:
+        return Training(run_dir, "running", **seen)
+    if not seen:
         return Training(run_dir, "not started")
     resumes_after, note = _resume_point(checkpoint_path)
-    return Training(run_dir, "stopped", epochs, last, per_epoch, resumes_after=resumes_after, resume_note=note)
+    return Training(run_dir, "stopped", **seen, resumes_after=resumes_after, resume_note=note)
 
 
 def _checkpoint(results_dir: Path, run_dir: Path) -> Path:
@@ -230,13 +235,12 @@ def trainings_table(results_dir: Path) -> str:
         config = validate_ga_config(json.loads((directory / layout.GA_CONFIG_FILE).read_text()))
         for g, ind, run_dir, seed in _trained_dirs(directory, config):
             t = training(directory / run_dir)
-            successes = [float(r[TEST_SUCCESS]) for r in _rows(directory / run_dir / PROGRESS_CSV)]
-            best = _fmt(max(successes), "{:.4f}") if successes else "-"
             individual = str(ind["index"]) if seed is None else f"{ind['index']} seed {seed}"
             rows.append([f"{experiment} {task} ga{ga_seed}", str(g), individual,
                          ", ".join(f"{k} {ind['params'][k]}" for k in config["searched"]),
                          " x ".join(ind["parents"]) or ind["origin"], t.state, str(t.epochs),
-                         _fmt(t.epochs_to_threshold, "{}"), f"{best} / {_fmt(t.last_success, '{:.4f}')}",
+                         _fmt(t.epochs_to_threshold, "{}"),
+                         f"{_fmt(t.best_success, '{:.4f}')} / {_fmt(t.last_success, '{:.4f}')}",
                          _fmt(t.seconds_per_epoch, "{:.0f}")])
     if len(rows) == 2:
         return f"no GA run under {results_dir}"
