@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -34,7 +38,7 @@ def trainer(monkeypatch):
     command line as the real one does, then writes a run.json with epochs to threshold from polyak."""
     calls: list[tuple[TrainConfig, Path]] = []
 
-    def run(command: list[str], check: bool = False) -> subprocess.CompletedProcess:
+    def run(command: list[str]) -> int:
         assert command[:4] == [sys.executable, "-m", "gaher", "train"]
         cfg, args = parse_train_args(command[4:])
         out_dir = args.out
@@ -44,9 +48,9 @@ def trainer(monkeypatch):
                   "env_steps_to_threshold": 1000 * epochs if epochs <= cfg.epochs else None,
                   "epochs_run": min(epochs, cfg.epochs), "config": cfg.to_dict()}
         write_json_atomic(out_dir / "run.json", record)
-        return subprocess.CompletedProcess(command, 0)
+        return 0
 
-    monkeypatch.setattr("gaher.ga.cli.subprocess.run", run)
+    monkeypatch.setattr("gaher.ga.cli.run_training", run)
     return calls
 
 
@@ -138,11 +142,11 @@ def test_a_failed_run_stops_assess_naming_the_run(tmp_path, monkeypatch, trainer
 
 
 def test_evaluate_reports_a_failed_training(tmp_path, monkeypatch, capsys):
-    def run(command, check=False):
+    def run(command):
         # `gaher train` exits 1 when its training failed (run.json then has status 'error').
-        return subprocess.CompletedProcess(command, 1)
+        return 1
 
-    monkeypatch.setattr("gaher.ga.cli.subprocess.run", run)
+    monkeypatch.setattr("gaher.ga.cli.run_training", run)
     write_json_atomic(tmp_path / "ga.json", {"population_size": 2, "generations": 1})
     assert main(["init", "--config", str(tmp_path / "ga.json"), "--out", str(tmp_path / "gen000.json")]) == 0
     assert main(["evaluate", "--population", str(tmp_path / "gen000.json"), "--index", "0",
@@ -152,6 +156,40 @@ def test_evaluate_reports_a_failed_training(tmp_path, monkeypatch, capsys):
     assert main(["evaluate", "--population", str(tmp_path / "gen000.json"), "--index", "2",
                  "--out", str(tmp_path / "r")]) == 2
     assert "--index 2 is outside 0..1" in capsys.readouterr().err
+
+
+def test_evaluate_says_a_training_was_stopped_by_a_signal(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr("gaher.ga.cli.run_training", lambda command: -signal.SIGTERM)
+    write_json_atomic(tmp_path / "ga.json", {"population_size": 2, "generations": 1})
+    assert main(["init", "--config", str(tmp_path / "ga.json"), "--out", str(tmp_path / "gen000.json")]) == 0
+    assert main(["evaluate", "--population", str(tmp_path / "gen000.json"), "--index", "0",
+                 "--out", str(tmp_path / "r")]) == 128 + signal.SIGTERM
+    assert "training of g000-i00 in" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP])
+def test_a_step_stopped_by_a_signal_stops_its_training(tmp_path, signum):
+    """Snakemake, a scheduler or a user stopping `gaher ga evaluate` stops the training it runs, which
+    would otherwise go on writing into the run directory that the rerun clears."""
+    pid_file = tmp_path / "training.pid"
+    training = f"import os, time; open({str(pid_file)!r}, 'w').write(str(os.getpid())); time.sleep(120)"
+    step = subprocess.Popen([sys.executable, "-c", "import sys; from gaher.ga.cli import run_training; "
+                             f"sys.exit(run_training([sys.executable, '-c', {training!r}]))"])
+    try:
+        deadline = time.monotonic() + 60
+        while not pid_file.exists() or not pid_file.read_text():
+            assert time.monotonic() < deadline, "the training never started"
+            time.sleep(0.05)
+        time.sleep(0.5)  # the step sets its handlers right after starting the training
+        step.send_signal(signum)
+        step.wait(timeout=30)
+        with pytest.raises(ProcessLookupError):  # ended, and reaped by the step
+            os.kill(int(pid_file.read_text()), 0)
+    finally:
+        step.kill()
+        if pid_file.exists() and pid_file.read_text():
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(int(pid_file.read_text()), signal.SIGKILL)
 
 
 def test_init_refuses_a_bad_config(tmp_path, capsys):

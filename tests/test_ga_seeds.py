@@ -8,7 +8,6 @@ against a brute force that trains every seed.
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -46,7 +45,7 @@ def true_epochs(polyak: float, gamma: float, seed: int) -> int | None:
 def trainer(monkeypatch):
     calls: list[tuple[float, float, int]] = []
 
-    def run(command: list[str], check: bool = False) -> subprocess.CompletedProcess:
+    def run(command: list[str]) -> int:
         assert command[:4] == [sys.executable, "-m", "gaher", "train"]
         cfg, args = parse_train_args(command[4:])
         calls.append((cfg.polyak, cfg.gamma, cfg.seed))
@@ -55,9 +54,9 @@ def trainer(monkeypatch):
             "status": "ok", "epochs_to_threshold": epochs,
             "env_steps_to_threshold": None if epochs is None else 100 * epochs,
             "epochs_run": epochs or cfg.epochs, "config": cfg.to_dict()})
-        return subprocess.CompletedProcess(command, 0)
+        return 0
 
-    monkeypatch.setattr("gaher.ga.cli.subprocess.run", run)
+    monkeypatch.setattr("gaher.ga.cli.run_training", run)
     return calls
 
 

@@ -7,6 +7,7 @@ input error (a failed, missing or mismatched run, a wrong file), with a message 
 from __future__ import annotations
 
 import argparse
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -64,15 +65,49 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.checkpoint is not None:
         command += ["--checkpoint", args.checkpoint]
     try:
-        returncode = subprocess.run(command, check=False).returncode
+        returncode = run_training(command)
     except KeyboardInterrupt:
         # Ctrl-C reaches the training too, which says so in one line; this step adds none.
         return 130
+    if returncode < 0:
+        name = signal.Signals(-returncode).name
+        print(f"gaher ga evaluate: training of {ind['id']} in {out} stopped by {name}; a rerun resumes "
+              "it from its checkpoint", file=sys.stderr)
+        return 128 - returncode
     if returncode != 0:
         print(f"gaher ga evaluate: training of {ind['id']} in {out} failed (gaher train exit code "
               f"{returncode})", file=sys.stderr)
         return 1
     return 0
+
+
+FORWARDED_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
+
+
+def run_training(command: list[str]) -> int:
+    """Run the training process to its end and return its exit code (negative: the signal that
+    stopped it). A SIGTERM or SIGHUP this step gets (Snakemake, a scheduler or a user stopping the
+    job) is passed on: otherwise the training would go on alone, writing into a run directory that
+    the rerun clears and trains in again."""
+    child = subprocess.Popen(command)
+
+    def forward(signum: int, _frame: object) -> None:
+        child.send_signal(signum)
+
+    previous = {sig: signal.signal(sig, forward) for sig in FORWARDED_SIGNALS}
+    try:
+        return child.wait()
+    except KeyboardInterrupt:
+        # The terminal's Ctrl-C reached the training as well; a SIGINT sent to this step alone did not.
+        try:
+            child.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            child.terminate()
+            child.wait()
+        raise
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _seed_of(args: argparse.Namespace, config: dict[str, Any]) -> int | None:
