@@ -8,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -17,7 +18,7 @@ import yaml
 from gaher.atomic import write_json_atomic
 from gaher.cli import parse_train_args
 from gaher.config import TrainConfig
-from gaher.ga.cli import main
+from gaher.ga.cli import main, run_training
 
 CONFIG = {
     "population_size": 6,
@@ -190,6 +191,16 @@ def test_a_step_stopped_by_a_signal_stops_its_training(tmp_path, signum):
         if pid_file.exists() and pid_file.read_text():
             with contextlib.suppress(ProcessLookupError):
                 os.kill(int(pid_file.read_text()), signal.SIGKILL)
+
+
+def test_a_step_called_from_another_thread_still_trains():
+    """Signal handlers can be set from the main thread only: elsewhere the step trains without them."""
+    codes: list[int] = []
+    worker = threading.Thread(target=lambda: codes.append(
+        run_training([sys.executable, "-c", "raise SystemExit(3)"])))
+    worker.start()
+    worker.join(timeout=60)
+    assert codes == [3]
 
 
 def test_init_refuses_a_bad_config(tmp_path, capsys):

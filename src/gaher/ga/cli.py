@@ -10,6 +10,7 @@ import argparse
 import signal
 import subprocess
 import sys
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -94,7 +95,9 @@ def run_training(command: list[str]) -> int:
     def forward(signum: int, _frame: object) -> None:
         child.send_signal(signum)
 
-    previous = {sig: signal.signal(sig, forward) for sig in FORWARDED_SIGNALS}
+    # Python sets handlers from the main thread only; a step called from another thread forwards nothing.
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = {sig: signal.signal(sig, forward) for sig in FORWARDED_SIGNALS} if in_main else {}
     try:
         return child.wait()
     except KeyboardInterrupt:
