@@ -72,8 +72,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         return 130
     if returncode < 0:
         name = signal.Signals(-returncode).name
-        print(f"gaher ga evaluate: training of {ind['id']} in {out} stopped by {name}; a rerun resumes "
-              "it from its checkpoint", file=sys.stderr)
+        resume = "; a rerun resumes it from its checkpoint" if args.checkpoint is not None else ""
+        print(f"gaher ga evaluate: training of {ind['id']} in {out} stopped by {name}{resume}", file=sys.stderr)
         return 128 - returncode
     if returncode != 0:
         print(f"gaher ga evaluate: training of {ind['id']} in {out} failed (gaher train exit code "
