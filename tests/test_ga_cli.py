@@ -181,7 +181,6 @@ def test_a_step_stopped_by_a_signal_stops_its_training(tmp_path, signum):
         while not pid_file.exists() or not pid_file.read_text():
             assert time.monotonic() < deadline, "the training never started"
             time.sleep(0.05)
-        time.sleep(0.5)  # the step sets its handlers right after starting the training
         step.send_signal(signum)
         step.wait(timeout=30)
         with pytest.raises(ProcessLookupError):  # ended, and reaped by the step
@@ -191,6 +190,57 @@ def test_a_step_stopped_by_a_signal_stops_its_training(tmp_path, signum):
         if pid_file.exists() and pid_file.read_text():
             with contextlib.suppress(ProcessLookupError):
                 os.kill(int(pid_file.read_text()), signal.SIGKILL)
+
+
+def _running(pid: int) -> bool:
+    """Whether the process runs (a zombie waiting for a parent to reap it has ended)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return False
+    return state not in ("Z", "X")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_a_step_killed_by_sigkill_stops_its_training(tmp_path):
+    """A SIGKILL cannot be passed on: the kernel stops the training when its step dies."""
+    pid_file = tmp_path / "training.pid"
+    training = f"import os, time; open({str(pid_file)!r}, 'w').write(str(os.getpid())); time.sleep(120)"
+    step = subprocess.Popen([sys.executable, "-c", "import sys; from gaher.ga.cli import run_training; "
+                             f"sys.exit(run_training([sys.executable, '-c', {training!r}]))"])
+    try:
+        deadline = time.monotonic() + 60
+        while not pid_file.exists() or not pid_file.read_text():
+            assert time.monotonic() < deadline, "the training never started"
+            time.sleep(0.05)
+        pid = int(pid_file.read_text())
+        step.kill()
+        step.wait(timeout=30)
+        deadline = time.monotonic() + 10
+        while _running(pid):
+            assert time.monotonic() < deadline, "the training outlived its killed step"
+            time.sleep(0.05)
+    finally:
+        step.kill()
+        if pid_file.exists() and pid_file.read_text():
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(int(pid_file.read_text()), signal.SIGKILL)
+
+
+def test_a_signal_while_the_training_starts_reaches_the_training():
+    """A SIGTERM that comes before the training's process exists is kept and passed on once it does,
+    rather than killing the step alone."""
+    step = subprocess.run(
+        [sys.executable, "-c", "import os, signal, subprocess, sys\n"
+         "from gaher.ga import cli\n"
+         "start = subprocess.Popen\n"
+         "def signalled_start(*args, **kwargs):\n"
+         "    os.kill(os.getpid(), signal.SIGTERM)\n"
+         "    return start(*args, **kwargs)\n"
+         "subprocess.Popen = signalled_start\n"
+         "print(cli.run_training([sys.executable, '-c', 'import time; time.sleep(30)']))\n"],
+        capture_output=True, text=True, timeout=60)
+    assert (step.returncode, step.stdout.strip()) == (0, str(-signal.SIGTERM)), step.stderr
 
 
 def test_a_step_called_from_another_thread_still_trains():

@@ -7,10 +7,13 @@ input error (a failed, missing or mismatched run, a wrong file), with a message 
 from __future__ import annotations
 
 import argparse
+import ctypes
+import os
 import signal
 import subprocess
 import sys
 import threading
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -83,24 +86,51 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 FORWARDED_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
+def _stop_with_the_step() -> Callable[[], None] | None:
+    """Where Linux offers it, a function for the training's side of the fork that has the kernel send
+    the training a SIGTERM when the step dies, even by a SIGKILL, which cannot be passed on."""
+    if not sys.platform.startswith("linux"):
+        return None
+    prctl = ctypes.CDLL(None, use_errno=True).prctl
+    step_pid = os.getpid()
+
+    def in_training() -> None:
+        prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() != step_pid:  # the step died before the request was made
+            os._exit(128 + signal.SIGTERM)
+
+    return in_training
 
 
 def run_training(command: list[str]) -> int:
     """Run the training process to its end and return its exit code (negative: the signal that
     stopped it). A SIGTERM or SIGHUP this step gets (Snakemake, a scheduler or a user stopping the
-    job) is passed on: otherwise the training would go on alone, writing into a run directory that
-    the rerun clears and trains in again."""
-    child = subprocess.Popen(command)
+    job) is passed on, and on Linux the training stops when the step dies: otherwise it would go on
+    alone, writing into a run directory that the rerun clears and trains in again."""
+    child: subprocess.Popen[bytes] | None = None
+    early: list[int] = []  # signals that came while the training was being started
 
     def forward(signum: int, _frame: object) -> None:
-        child.send_signal(signum)
+        if child is None:
+            early.append(signum)
+        else:
+            child.send_signal(signum)
 
     # Python sets handlers from the main thread only; a step called from another thread forwards nothing.
     in_main = threading.current_thread() is threading.main_thread()
     previous = {sig: signal.signal(sig, forward) for sig in FORWARDED_SIGNALS} if in_main else {}
     try:
+        # The preexec function calls prctl and getppid only, so it is safe in a forked child with threads.
+        child = subprocess.Popen(command, preexec_fn=_stop_with_the_step())
+        for signum in early:
+            child.send_signal(signum)
         return child.wait()
     except KeyboardInterrupt:
+        if child is None:
+            raise
         # The terminal's Ctrl-C reached the training as well; a SIGINT sent to this step alone did not.
         try:
             child.wait(timeout=10)
