@@ -1,7 +1,7 @@
 # The paper's scale (Sehgal et al., IRC 2019): population 30, 30 generations, 4 workers,
 # 50 epochs, threshold 0.85, 10 evaluation seeds, the paper's tasks. Weeks of CPU time: run it on
 # a cluster, `snakemake --workflow-profile profiles/slurm --configfile config/paper.yaml`
-# (docs/workflow.md). The schema's defaults are the paper's; what is set here is what the paper
+# (docs/workflow.md). The schema's defaults are the paper's (but 1 worker and 1 thread); what is set here is what the paper
 # changes from them, and every key config/config.yaml sets, restated because --configfile merges
 # into it key by key (`gaher config --show config/paper.yaml` prints the result).
 

@@ -23,7 +23,8 @@ def _train_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--checkpoint", type=Path, default=None,
         help=f"checkpoint file (default: OUT/{CHECKPOINT_NAME}), written atomically after every "
-        "--checkpoint-every epochs and removed when the run ends; when it exists, the run resumes from it, "
+        "--checkpoint-every epochs but the last and removed when the run ends ok or diverged (kept after an "
+        "error); when it exists, the run resumes from it, "
         "or is refused if it was written under other options or library versions (docs/workflow.md)",
     )
     parser.add_argument("--checkpoint-every", type=int, default=1,

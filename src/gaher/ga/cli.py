@@ -1,7 +1,8 @@
 """``gaher ga ...``: the GA steps the Snakemake workflow calls, one process per step.
 
-Exit codes: 0 success; 1 a training ended with status 'error' (evaluate); 2 a usage, config or
-input error (a failed, missing or mismatched run, a wrong file), with a message on stderr.
+Exit codes: 0 success; 1 a training exited non-zero (evaluate); 2 a usage, config or input error
+(a failed, missing or mismatched run, a wrong file), with a message on stderr; 128 + N a training
+stopped by signal N; 130 Ctrl-C.
 """
 
 from __future__ import annotations
