@@ -106,10 +106,23 @@ def test_bootstrap_two_values_fixed_seed_literal():
 def test_bootstrap_of_nothing_is_nan_and_seeded_streams_repeat():
     assert math.isnan(statistics.bootstrap_mean_ci([], np.random.default_rng(0)).mean)
     def ci(*keys: str) -> statistics.Interval:
-        return statistics.bootstrap_mean_ci([1.0, 2.0, 7.0], statistics.rng_for(3, *keys), n_resamples=10)
+        return statistics.bootstrap_mean_ci([1.0, 2.0, 7.0, 9.0], statistics.rng_for(3, *keys), n_resamples=10)
 
     a, b, c = ci("FetchPush-v4", "original"), ci("FetchPush-v4", "original"), ci("FetchPush-v4", "all")
     assert a == b and a != c
+
+
+def test_a_bootstrap_of_three_values_or_fewer_is_their_range_and_of_four_is_not():
+    # 3^-3 = 0.037 > 0.025 (the 95% interval's lower tail): the resample of three copies of the
+    # smallest value lies below it, so the percentile bootstrap is [min, max]; 4^-4 = 0.004 is not.
+    assert [statistics.bootstrap_is_range(n, 0.95) for n in (1, 2, 3, 4, 5)] == [True, True, True, False, False]
+    assert not statistics.bootstrap_is_range(3, 0.9) and not statistics.bootstrap_is_range(0, 0.95)
+    rng = np.random.default_rng(0)
+    state = rng.bit_generator.state
+    assert statistics.bootstrap_mean_ci([4.0, 9.0, 5.0], rng) == statistics.Interval(6.0, 4.0, 9.0, 3)
+    assert rng.bit_generator.state == state  # exactly the range: nothing drawn
+    four = statistics.bootstrap_mean_ci([4.0, 9.0, 5.0, 6.0], rng, n_resamples=200)
+    assert 4.0 < four.low < four.mean < four.high < 9.0
 
 
 def test_curve_intervals_average_the_runs_present_at_each_epoch():
@@ -671,3 +684,18 @@ def test_the_polyak_gamma_figure_adds_a_row_for_each_control_with_runs():
     assert len(plots.plot_polyak_gamma(summary, "epochs", "hand-made").axes) == 2
     no_random = summary[summary["method"] != "random"]
     assert len(plots.plot_polyak_gamma(no_random, "epochs", "hand-made", controls=("random",)).axes) == 2
+
+
+def test_curve_titles_call_a_band_of_three_seeds_a_range_and_count_one_run_in_the_singular():
+    from gaher.analysis import plots
+
+    rows = _curve_rows("original", "variant", "original", np.nan)
+    rows += _curve_rows("polyak_gamma", "variant", "polyak_gamma-ga0", 0)
+    rows += _curve_rows("polyak_gamma", "method", "polyak_gamma", np.nan)
+    summary = pd.DataFrame(rows)
+    fig = plots.plot_polyak_gamma(summary, "epochs", "hand-made")
+    assert "mean over 3 seeds per line, 95% bootstrap interval (with so few seeds, their range)" in \
+        fig.get_suptitle().replace("\n", " ")
+    assert "average of 1 GA run" in [line.get_label() for line in fig.axes[1].get_lines()]
+    fig = plots.plot_polyak_gamma(summary.assign(n=4), "epochs", "hand-made")
+    assert fig.get_suptitle().replace("\n", " ").endswith("per line, 95% bootstrap interval")

@@ -46,6 +46,11 @@ def count_text(counts: Iterable[int]) -> str:
     return str(values[0]) if len(values) == 1 else f"{values[0]} to {values[-1]}"
 
 
+def counted(count: int | str, noun: str) -> str:
+    """'1 GA run', '3 GA runs', '2 to 3 GA runs': ``noun`` in the singular only for a count of one."""
+    return f"{count} {noun}" if str(count) == "1" else f"{count} {noun}s"
+
+
 _TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
                 "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}",
                 # In LaTeX's default OT1 text encoding a bare > prints as an inverted question mark.

@@ -18,8 +18,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from gaher.analysis.formatting import count_text, fmt_number
-from gaher.analysis.statistics import reached_share
+from gaher.analysis.formatting import count_text, counted, fmt_number
+from gaher.analysis.statistics import bootstrap_is_range, reached_share
 from gaher.analysis.tables import METHOD_LABELS
 from gaher.atomic import write_bytes_atomic
 from gaher.layout import ALL_SIX, POLYAK_GAMMA
@@ -112,10 +112,17 @@ def _curves_title(fig: Figure, summary: pd.DataFrame, what: str, scale_note: str
                   per: str = "line") -> None:
     """Title of a curve figure: what, x axis, seeds per line (from ``summary``'s variant-level
     ``n``), the interval's coverage, the scale."""
-    seeds = count_text(summary[summary["level"] == "variant"].groupby(["task", "group"])["n"].max())
-    coverage = ", ".join(fmt_number(100 * c, 1) for c in sorted(summary["confidence"].unique()))
-    _title(fig, f"{what}: test success vs {_XLABEL[axis]}, mean over {seeds} seeds per {per}, "
-           f"{coverage}% bootstrap interval", scale_note)
+    seeds = summary[summary["level"] == "variant"].groupby(["task", "group"])["n"].max()
+    _title(fig, f"{what}: test success vs {_XLABEL[axis]}, mean over {counted(count_text(seeds), 'seed')} "
+           f"per {per}, {_band_text(seeds, summary['confidence'])}", scale_note)
+
+
+def _band_text(n: pd.Series, confidence: pd.Series) -> str:
+    """What a curve's band is: the bootstrap interval's coverage, and that it is the seeds' range
+    where every line has so few seeds that the bootstrap can give nothing else."""
+    coverage = ", ".join(fmt_number(100 * c, 1) for c in sorted(confidence.unique()))
+    is_range = all(bootstrap_is_range(int(k), c) for k in n.unique() for c in confidence.unique())
+    return f"{coverage}% bootstrap interval" + (" (with so few seeds, their range)" if is_range else "")
 
 
 def _threshold(summary: pd.DataFrame) -> float | None:
@@ -163,7 +170,7 @@ def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
         for ga_seed, curve in variants.groupby("ga_seed", sort=True):
             _curve(ax_a, curve, axis, f"{who} run {ga_seed}")
         pooled = frame[(frame["level"] == "method") & (frame["method"] == search)]
-        _curve(ax_b, pooled, axis, f"average of {variants['ga_seed'].nunique()} {who} runs")
+        _curve(ax_b, pooled, axis, f"average of {counted(variants['ga_seed'].nunique(), who + ' run')}")
         for ax in (ax_a, ax_b):
             if not original.empty:
                 _curve(ax, original, axis, "original", **_ORIGINAL_STYLE)
@@ -190,7 +197,7 @@ def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experimen
         ga = frame[frame["method"] == experiment]
         n_runs = summary.loc[(summary["task"] == task) & (summary["level"] == "variant")
                              & (summary["method"] == experiment), "ga_seed"].nunique()
-        _curve(ax, ga, axis, f"GA-found ({n_runs} GA runs)")
+        _curve(ax, ga, axis, f"GA-found ({counted(n_runs, 'GA run')})")
         original = frame[frame["method"] == ORIGINAL]
         if not original.empty:
             _curve(ax, original, axis, "original", **_ORIGINAL_STYLE)
@@ -274,7 +281,7 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
         # Columns fill first: the best-so-far lines in the left one, the population means in the right.
         ax.legend(handles=bests + means, fontsize=7, ncols=2, loc="upper center", bbox_to_anchor=(0.5, -0.2))
     runs = count_text(progress.groupby(["experiment", "task"])["ga_seed"].nunique())
-    _title(fig, f"{title}: fitness per generation, {runs} GA runs per panel (one training seed each; "
+    _title(fig, f"{title}: fitness per generation, {counted(runs, 'GA run')} per panel (one training seed each; "
            "each run's points set slightly apart)", scale_note)
     return fig
 
@@ -326,10 +333,10 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
                linestyle=_ARM_LINESTYLES[i % len(_ARM_LINESTYLES)])
     _style_axes(ax_held, "epochs", "(b) the bests on the held-out seeds", _threshold(held_out))
     ax_held.legend(fontsize=7, loc="upper left")
-    seeds = count_text(held_out.groupby(["arm", "group"])["n"].max())
-    coverage = ", ".join(fmt_number(100 * c, 1) for c in sorted(held_out["confidence"].unique()))
-    _title(fig, f"GA study: compute spent per arm; held-out test success vs epoch, mean over {seeds} "
-           f"trainings per line, {coverage}% bootstrap interval", scale_note)
+    trainings = held_out.groupby(["arm", "group"])["n"].max()
+    _title(fig, f"GA study: compute spent per arm; held-out test success vs epoch, mean over "
+           f"{counted(count_text(trainings), 'training')} per line, {_band_text(trainings, held_out['confidence'])}",
+           scale_note)
     return fig
 
 

@@ -42,16 +42,31 @@ def bootstrap_mean_ci(values: Sequence[float], rng: np.random.Generator, n_resam
     ``n_resamples`` resamples of len(values) values, drawn with replacement in one call
     (``rng.integers(0, n, size=(n_resamples, n))``); the interval is the (1 - confidence) / 2
     and (1 + confidence) / 2 quantiles (numpy's default linear method) of the resample means.
-    No values give NaNs; identical values give a zero-width interval.
+    No values give NaNs; identical values give a zero-width interval. Where the bootstrap can give
+    only the values' range (:func:`bootstrap_is_range`: 3 values or fewer at 95%), the interval is
+    that range exactly, and nothing is drawn: a finite number of resamples would miss an end of it
+    now and then.
     """
     x = np.asarray(values, dtype=float)
     if x.size == 0:
         return Interval(float("nan"), float("nan"), float("nan"), 0)
     if n_resamples < 1 or not 0.0 < confidence < 1.0:
         raise ValueError(f"need n_resamples >= 1 and 0 < confidence < 1, got {n_resamples}, {confidence}")
+    if bootstrap_is_range(x.size, confidence):
+        return Interval(float(x.mean()), float(x.min()), float(x.max()), int(x.size))
     means = x[rng.integers(0, x.size, size=(n_resamples, x.size))].mean(axis=1)
     low, high = np.quantile(means, [(1.0 - confidence) / 2.0, (1.0 + confidence) / 2.0])
     return Interval(float(x.mean()), float(low), float(high), int(x.size))
+
+
+def bootstrap_is_range(n: int, confidence: float) -> bool:
+    """Whether the percentile bootstrap interval of a mean of ``n`` values is their range.
+
+    A resample of n copies of the smallest value has probability n^-n; where that exceeds the
+    interval's lower tail (1 - confidence) / 2, the lower end is the smallest value (the upper
+    likewise): 3 values at 95% (1/27 > 0.025), never 4 (1/256).
+    """
+    return n >= 1 and float(n) ** -n > (1.0 - confidence) / 2.0
 
 
 def curve_intervals(curves: pd.DataFrame, keys: Sequence[str], seed: int, n_resamples: int = 2000,
