@@ -87,6 +87,28 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
     assert "FetchPush-v4 | original (baselines)" in epochs and "FetchPush-v4 | paper's Table 1 (GA-found)" in epochs
 
 
+def test_the_push_ga_study_so_far_regenerates_from_its_committed_raw_logs(tmp_path):
+    """config/push_ga_logs.yaml over a copy of results/push_ga's raw logs (the links to results/hard's
+    original and Table 1 runs followed): analysis jobs only, and the tables come out as committed."""
+    wf = copy_workflow(tmp_path / "wf")
+    committed = REPO / "results" / "push_ga"
+    results = tmp_path / "push_ga results"
+    for raw in ("ga", "runs"):
+        shutil.copytree(committed / raw, results / raw)
+    override = tmp_path / "here.yaml"
+    override.write_text(f"results_dir: {results}\n")
+    configs = [str(wf / "config/push_ga.yaml"), str(wf / "config/push_ga_logs.yaml"), str(override)]
+    planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
+    assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
+    snakemake(wf, "--configfile", *configs, "--omit-from", "paper_pdf")
+    for axis in ("epochs", "env_steps"):  # the paper's Figure 2 (a) and (b), and every parameter set
+        for figure in ("polyak_gamma", "param_sets"):
+            assert (results / f"figures/{figure}_{axis}.png").stat().st_size > 0, (figure, axis)
+    for name in ("ga_progress.csv", "ga_best.csv", "table_epochs.csv", "table_search.csv", "table_paired.csv",
+                 "curve_summary_compare.csv"):
+        assert (results / "tables" / name).read_bytes() == (committed / "tables" / name).read_bytes(), name
+
+
 @pytest.mark.parametrize(("arm", "arm_configs"), [
     ("ga_study/plain", ["ga_study/plain", "logs"]),
     ("ga_study/race", ["ga_study/plain", "ga_study/race", "logs"]),  # race and fine are overlays of plain
