@@ -114,6 +114,7 @@ def test_the_push_ga_study_so_far_regenerates_from_its_committed_raw_logs(tmp_pa
     ("ga_study/race", ["ga_study/plain", "ga_study/race", "logs"]),  # race and fine are overlays of plain
     ("ga_study/fine", ["ga_study/plain", "ga_study/fine", "logs"]),
     ("tournament/paper_ga", ["tournament/paper_ga", "logs"]),
+    ("tournament/random", ["tournament/random", "logs"]),
 ])
 def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm, arm_configs):
     """A logs overlay over a copy of an arm's committed raw logs (symbolic links followed): analysis
