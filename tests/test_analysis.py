@@ -699,3 +699,12 @@ def test_curve_titles_call_a_band_of_three_seeds_a_range_and_count_one_run_in_th
     assert "average of 1 GA run" in [line.get_label() for line in fig.axes[1].get_lines()]
     fig = plots.plot_polyak_gamma(summary.assign(n=4), "epochs", "hand-made")
     assert fig.get_suptitle().replace("\n", " ").endswith("per line, 95% bootstrap interval")
+
+
+def test_the_ga_progress_of_a_single_generation_has_one_integer_tick():
+    from gaher.analysis import plots
+
+    progress = pd.DataFrame([{"experiment": "random", "task": "FetchReach-v4", "ga_seed": s, "generation": 0,
+                              "best_so_far": 0.5, "population_mean_fitness": 0.1} for s in range(5)])
+    ax = plots.plot_ga_progress(progress, "hand-made").axes[0]
+    assert [t for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]] == [0.0]

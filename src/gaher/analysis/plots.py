@@ -272,6 +272,10 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
         ax.set_title(f"{task}: {METHOD_LABELS.get(experiment, experiment)}", fontsize=10)
         ax.set_xlabel("generation")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        if frame["generation"].nunique() == 1:  # random search: one generation, not a fraction-ticked axis
+            only = int(frame["generation"].iloc[0])
+            ax.set_xlim(only - 0.5, only + 0.5)
+            ax.set_xticks([only])
         # Per ga.fitness: 1 / epochs (the paper), 1 / env steps or 1 / mean epochs to the threshold.
         ax.set_ylabel("fitness (1 / time to threshold)")
         # A fixed number of ticks: with 'auto', a panel squeezed by the legend below it got other
