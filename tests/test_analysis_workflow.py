@@ -87,34 +87,13 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
     assert "FetchPush-v4 | original (baselines)" in epochs and "FetchPush-v4 | paper's Table 1 (GA-found)" in epochs
 
 
-def test_the_push_ga_study_so_far_regenerates_from_its_committed_raw_logs(tmp_path):
-    """config/push_ga_logs.yaml over a copy of results/push_ga's raw logs (the links to results/hard's
-    original and Table 1 runs followed): analysis jobs only, and the tables come out as committed."""
-    wf = copy_workflow(tmp_path / "wf")
-    committed = REPO / "results" / "push_ga"
-    results = tmp_path / "push_ga results"
-    for raw in ("ga", "runs"):
-        shutil.copytree(committed / raw, results / raw)
-    override = tmp_path / "here.yaml"
-    override.write_text(f"results_dir: {results}\n")
-    configs = [str(wf / "config/push_ga.yaml"), str(wf / "config/push_ga_logs.yaml"), str(override)]
-    planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
-    assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
-    snakemake(wf, "--configfile", *configs, "--omit-from", "paper_pdf")
-    for axis in ("epochs", "env_steps"):  # the paper's Figure 2 (a) and (b), and every parameter set
-        for figure in ("polyak_gamma", "param_sets"):
-            assert (results / f"figures/{figure}_{axis}.png").stat().st_size > 0, (figure, axis)
-    for name in ("ga_progress.csv", "ga_best.csv", "table_epochs.csv", "table_search.csv", "table_paired.csv",
-                 "curve_summary_compare.csv"):
-        assert (results / "tables" / name).read_bytes() == (committed / "tables" / name).read_bytes(), name
-
-
 @pytest.mark.parametrize(("arm", "arm_configs"), [
     ("ga_study/plain", ["ga_study/plain", "logs"]),
     ("ga_study/race", ["ga_study/plain", "ga_study/race", "logs"]),  # race and fine are overlays of plain
     ("ga_study/fine", ["ga_study/plain", "ga_study/fine", "logs"]),
     ("tournament/paper_ga", ["tournament/paper_ga", "logs"]),
     ("tournament/random", ["tournament/random", "logs"]),
+    ("push_ga", ["push_ga", "push_ga_logs"]),  # the runs committed so far, links to results/hard followed
 ])
 def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm, arm_configs):
     """A logs overlay over a copy of an arm's committed raw logs (symbolic links followed): analysis
@@ -130,8 +109,11 @@ def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_
     planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
     assert set(planned) <= ANALYSIS_RULES, f"a non-analysis job is planned: {sorted(set(planned) - ANALYSIS_RULES)}"
     snakemake(wf, "--configfile", *configs, "--omit-from", "paper_pdf")
-    for name in ("ga_progress.csv", "ga_best.csv", "table_epochs.csv", "curve_summary_compare.csv"):
+    for name in ("ga_progress.csv", "ga_best.csv", "table_epochs.csv", "table_search.csv", "table_paired.csv",
+                 "curve_summary_compare.csv"):
         assert (results / "tables" / name).read_bytes() == (committed / "tables" / name).read_bytes(), name
+    for figure in sorted((committed / "figures").glob("*.png")):  # push_ga's: the paper's Figure 2 among them
+        assert (results / "figures" / figure.name).stat().st_size > 0, figure.name
 
 
 def test_the_ga_study_table_and_figure_come_from_a_rule_over_the_arms_committed_tables(tmp_path):
