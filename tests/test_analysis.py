@@ -706,5 +706,10 @@ def test_the_ga_progress_of_a_single_generation_has_one_integer_tick():
 
     progress = pd.DataFrame([{"experiment": "random", "task": "FetchReach-v4", "ga_seed": s, "generation": 0,
                               "best_so_far": 0.5, "population_mean_fitness": 0.1} for s in range(5)])
-    ax = plots.plot_ga_progress(progress, "hand-made").axes[0]
+    fig = plots.plot_ga_progress(progress, "hand-made")
+    ax = fig.axes[0]
     assert [t for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]] == [0.0]
+    # Random-search runs are not GA runs, and an arm may train each candidate on several seeds.
+    title = fig.get_suptitle().replace("\n", " ")
+    assert "5 search runs per panel" in title
+    assert "GA" not in title and "one training seed" not in title

@@ -252,7 +252,7 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
     slightly beside the generation, as in ``plot_ga_study``, so that equal lines stay apart, and
     the legend sits below its panel rather than on the lines.
     """
-    title = "GA progress"
+    title = "Search progress"  # GA and random-search runs alike
     if progress.empty:
         return _empty(title, scale_note)
     panels = sorted(progress.groupby(["experiment", "task"]).groups)
@@ -285,8 +285,9 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
         # Columns fill first: the best-so-far lines in the left one, the population means in the right.
         ax.legend(handles=bests + means, fontsize=7, ncols=2, loc="upper center", bbox_to_anchor=(0.5, -0.2))
     runs = count_text(progress.groupby(["experiment", "task"])["ga_seed"].nunique())
-    _title(fig, f"{title}: fitness per generation, {counted(runs, 'GA run')} per panel (one training seed each; "
-           "each run's points set slightly apart)", scale_note)
+    # No count of training seeds here: it differs between arms (the scale note names the study).
+    _title(fig, f"{title}: fitness per generation, {counted(runs, 'search run')} per panel "
+           "(each run's points set slightly apart)", scale_note)
     return fig
 
 
