@@ -701,7 +701,7 @@ def test_curve_titles_call_a_band_of_three_seeds_a_range_and_count_one_run_in_th
     assert fig.get_suptitle().replace("\n", " ").endswith("per line, 95% bootstrap interval")
 
 
-def test_the_ga_progress_of_a_single_generation_has_one_integer_tick():
+def test_random_search_progress_has_one_integer_tick_and_a_title_of_search_runs():
     from gaher.analysis import plots
 
     progress = pd.DataFrame([{"experiment": "random", "task": "FetchReach-v4", "ga_seed": s, "generation": 0,
