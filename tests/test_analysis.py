@@ -713,3 +713,109 @@ def test_random_search_progress_has_one_integer_tick_and_a_title_of_search_runs(
     title = fig.get_suptitle().replace("\n", " ")
     assert "5 search runs per panel" in title
     assert "GA" not in title and "one training seed" not in title
+
+
+# ---------------------------------------------------------------- a search named by its scheme
+
+TPE = {layout.ALL_SIX: "tpe"}
+"""The FetchReach tournament's TPE arm: experiment `all` searched by TPE (config/tournament/tpe.yaml)."""
+
+
+def _texts(fig) -> list[str]:
+    from matplotlib.text import Text
+
+    return [text.get_text() for text in fig.findobj(Text) if text.get_text()]
+
+
+def test_every_scheme_has_a_search_name_and_only_the_gas_are_called_ga():
+    from gaher.ga.config import SCHEMES
+
+    assert tuple(tables.SEARCH_NAMES) == SCHEMES
+    assert [name for scheme, name in tables.SEARCH_NAMES.items() if name == "GA"] == ["GA", "GA"]
+    assert tables.SEARCH_NAMES["tpe"] == "TPE" and tables.SEARCH_NAMES["random"] == "random search"
+    # No scheme given: today's labels, random search's own for `random`.
+    assert [tables.method_label(m) for m in ("all", "polyak_gamma", "random", "original")] == \
+        ["GA over all six", "GA over polyak, gamma", "random search", "original (baselines)"]
+    assert tables.method_label("all", {"all": "steady_state"}) == "GA over all six"
+
+
+def test_a_tpe_experiment_is_labelled_tpe_in_the_tables(compare_runs, ga_dir):
+    runs, _ = logs.load_runs(compare_runs, logs.COMPARE)
+    epochs = tables.epochs_table(runs, seed=0, n_resamples=100)
+    shown = tables.epochs_display(epochs, TPE)["Parameters"].tolist()
+    assert shown == ["original (baselines)", "GA over polyak, gamma", "TPE over all six"]  # polyak_gamma: the GA
+    _, best = logs.load_ga(sorted(ga_dir.glob("gen*.assessed.json")), [ga_dir / "best.json"])
+    params = tables.params_display(tables.params_table(best, runs), schemes=TPE)
+    markdown = tables.render_markdown(params)
+    assert set(params["TPE experiment"]) == {"TPE over all six"}
+    assert list(params.columns[4:7]) == ["TPE (best run)", "TPE runs: median [min, max]", "TPE runs"]
+    assert "GA" not in markdown.replace("Paper GA", "")  # the paper's column: the paper's GA
+    ga = tables.render_markdown(tables.params_display(tables.params_table(best, runs)))
+    assert ga.startswith("| GA experiment |") and "| GA over all six |" in ga
+    progress, best, held = _search_frames()
+    search = tables.search_display(tables.search_table(progress, best, held), {"random": "random"})
+    assert search["Search"].iloc[1] == "random search over polyak, gamma"
+
+
+def test_table_1_headers_name_the_search_its_experiments_share_and_search_where_they_differ():
+    assert tables.searches_name([layout.ALL_SIX], TPE) == "TPE"
+    assert tables.searches_name([layout.RANDOM_SEARCH]) == "Random search"
+    assert tables.searches_name([layout.ALL_SIX, layout.RANDOM_SEARCH]) == "Search"  # a GA beside random search
+    assert tables.searches_name([layout.POLYAK_GAMMA, layout.ALL_SIX]) == "GA"
+    assert tables.searches_name([]) == "GA"  # no search in the config: the paper's table is the GA's
+    assert tables.params_display_columns("Search")[:5] == ["Search experiment", "Task", "Parameter", "Original",
+                                                           "Search (best run)"]
+
+
+def test_a_tpe_experiment_is_labelled_tpe_in_the_figures(compare_runs):
+    from gaher.analysis import plots
+
+    runs, curves = logs.load_runs(compare_runs, logs.COMPARE)
+    summary = cli.summarise_curves(curves, logs.COMPARE, seed=0, n_resamples=100, confidence=0.95)
+    fig = plots.plot_all_params(summary, "epochs", "hand-made", schemes=TPE)
+    assert fig.get_suptitle().startswith("TPE over all six parameters (all)")
+    assert [text.get_text() for text in fig.axes[0].get_legend().get_texts()] == ["TPE-found (1 TPE run)", "original"]
+    assert "TPE-found: all TPE runs of a task pooled" in fig.get_suptitle().replace("\n", " ")
+    assert not [text for text in _texts(fig) if "GA" in text]
+    assert plots.plot_all_params(summary, "epochs", "x").get_suptitle().startswith("GA over all six parameters")
+    sets = [text.get_text() for text in plots.plot_param_sets(summary, "epochs", "x", TPE).axes[0].get_legend()
+            .get_texts()]
+    assert sets == ["original (baselines) (2 seeds)", "GA over polyak, gamma (2 seeds)", "TPE over all six (2 seeds)"]
+    reached = _texts(plots.plot_reached_share(runs, "x", TPE))
+    assert "TPE over all six, run 0 (2 seeds)" in reached and not [t for t in reached if "GA over all" in t]
+    progress = pd.DataFrame([{"experiment": layout.ALL_SIX, "task": "FetchReach-v4", "ga_seed": 0, "generation": g,
+                              "best_so_far": 0.5, "population_mean_fitness": 0.1} for g in range(3)])
+    assert plots.plot_ga_progress(progress, "x", TPE).axes[0].get_title() == "FetchReach-v4: TPE over all six"
+
+
+def test_a_tpe_experiment_is_named_tpe_in_the_reports_macros(compare_runs, ga_dir):
+    runs, _ = logs.load_runs(compare_runs, logs.COMPARE)
+    progress, best = logs.load_ga(sorted(ga_dir.glob("gen*.assessed.json")), [ga_dir / "best.json"])
+    epochs = tables.epochs_table(runs, seed=0, n_resamples=100)
+    args = (runs.iloc[:0], runs, best, progress, epochs, "hand-made", 100, 0.95)
+    tpe = numbers.report_numbers(*args, TPE)
+    assert (tpe["SearchAll"], tpe["SearchPolyakGamma"], tpe["SearchRandom"]) == ("TPE", "GA", "random search")
+    assert (tpe["SearchesName"], tpe["SearchKinds"]) == ("TPE", "GA, TPE or random search")
+    assert "TPE over all six" in tpe["CompareTaskItems"] and "GA over all six" not in tpe["CompareTaskItems"]
+    ga = numbers.report_numbers(*args)
+    assert (ga["SearchAll"], ga["SearchesName"], ga["SearchKinds"]) == ("GA", "GA", "GA or random search")
+    assert "GA over all six" in ga["CompareTaskItems"]
+
+
+def test_the_cli_names_a_search_by_its_scheme_and_refuses_a_bad_scheme(tmp_path, compare_runs, capsys):
+    t = tmp_path / "tables"
+    assert cli.main(["aggregate-runs", "--family", "compare", "--runs", *map(str, compare_runs),
+                     "--runs-out", f"{t}/runs.csv", "--curves-out", f"{t}/curves.csv"]) == 0
+    epochs = ["table-epochs", "--runs", f"{t}/runs.csv", "--resamples", "100"]
+    assert cli.main([*epochs, "--scheme", "all=tpe", "--scheme", "polyak_gamma=steady_state",
+                     "--out", f"{t}/e.md"]) == 0
+    shown = (t / "e.md").read_text()
+    assert "| TPE over all six |" in shown and "| GA over polyak, gamma |" in shown
+    for bad in ("all=ga", "all", "allsix=tpe"):
+        with pytest.raises(SystemExit) as exit_info:
+            cli.main([*epochs, "--scheme", bad, "--out", f"{t}/bad.md"])
+        assert exit_info.value.code == 2
+        err = capsys.readouterr().err
+        assert "argument --scheme" in err and repr(bad) in err, err
+        assert "generational, steady_state, random, tpe" in err and "polyak_gamma, all, random" in err
+    assert not (t / "bad.md").exists()

@@ -93,6 +93,7 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
     ("ga_study/fine", ["ga_study/plain", "ga_study/fine", "logs"]),
     ("tournament/paper_ga", ["tournament/paper_ga", "logs"]),
     ("tournament/random", ["tournament/random", "logs"]),
+    ("tournament/tpe", ["tournament/tpe", "logs"]),
     ("push_ga", ["push_ga", "push_ga_logs"]),  # the runs committed so far, links to results/hard followed
 ])
 def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm, arm_configs):

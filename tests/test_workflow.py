@@ -311,9 +311,29 @@ def test_the_push_ga_figure_2_draws_random_search_beside_the_ga(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     command = next(line for line in result.stdout.splitlines() if "plot-polyak-gamma" in line)
     assert "--control random" in command
+    assert "--scheme=polyak_gamma=generational --scheme=random=random" in command  # the figure's labels: GA, random
     tiny = _snakemake(wf, "results/tiny/figures/polyak_gamma_epochs.png", "-n", "-p", "--cores", "1",
                       "--configfile", "tests/data/tiny_config.yaml")
     assert "plot-polyak-gamma" in tiny.stdout and "--control" not in tiny.stdout
+
+
+def test_the_tpe_arms_labelling_commands_are_told_its_search_is_tpe(tmp_path):
+    """config/tournament/tpe.yaml searches experiment `all` with TPE: every analysis command that
+    labels it gets --scheme=all=tpe, so its tables, figures and report say TPE, not GA."""
+    wf = copy_workflow(tmp_path)
+    arm = "results/tournament/tpe"
+    result = _snakemake(wf, f"{arm}/paper/numbers.tex", f"{arm}/figures/all_params_epochs.png",
+                        f"{arm}/figures/param_sets_epochs.png", f"{arm}/figures/ga_progress.png",
+                        f"{arm}/figures/reached_share.png", f"{arm}/tables/table_params.md",
+                        f"{arm}/tables/table_search.md", "-n", "-p", "--cores", "1",
+                        "--configfile", "config/tournament/tpe.yaml")
+    assert result.returncode == 0, result.stderr[-3000:]
+    labelling = ("table-params", "table-epochs", "table-search", "numbers", "plot-all-params", "plot-param-sets",
+                 "plot-ga-progress", "plot-reached")
+    commands = {name: [line for line in result.stdout.splitlines() if f"gaher analysis {name} " in line]
+                for name in labelling}
+    for name, lines in commands.items():
+        assert len(lines) == 1 and "--scheme=all=tpe" in lines[0], (name, lines)
 
 
 def test_the_held_out_seeds_must_miss_every_train_seed(tmp_path):

@@ -71,13 +71,15 @@ rule table_params:
                    labels={"table": "Table 1 (parameters)"}),
         md=res(TABLES, f"{TABLE_PARAMS}.md"),
         tex=res(TABLES, f"{TABLE_PARAMS}.tex"),
+    params:
+        schemes=scheme_flags(),
     log:
         analysis_log(TABLE_PARAMS),
     benchmark:
         analysis_bench(TABLE_PARAMS)
     localrule: True
     shell:
-        "gaher analysis table-params --best {input.best:q} --runs {input.runs:q} "
+        "gaher analysis table-params --best {input.best:q} --runs {input.runs:q} {params.schemes} "
         "--out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
 
 
@@ -93,6 +95,7 @@ rule table_epochs:
         resamples=ANALYSIS["bootstrap_resamples"],
         seed=ANALYSIS["bootstrap_seed"],
         confidence=ANALYSIS["confidence"],
+        schemes=scheme_flags(),
     log:
         analysis_log(TABLE_EPOCHS),
     benchmark:
@@ -100,7 +103,8 @@ rule table_epochs:
     localrule: True
     shell:
         "gaher analysis table-epochs --runs {input:q} --resamples {params.resamples} --seed {params.seed} "
-        "--confidence {params.confidence} --out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
+        "--confidence {params.confidence} {params.schemes} --out {output.csv:q} --out {output.md:q} "
+        "--out {output.tex:q} > {log:q} 2>&1"
 
 
 rule table_paired:
@@ -135,6 +139,7 @@ rule table_search:
         tex=res(TABLES, f"{TABLE_SEARCH}.tex"),
     params:
         confidence=ANALYSIS["confidence"],
+        schemes=scheme_flags(),
     log:
         analysis_log(TABLE_SEARCH),
     benchmark:
@@ -142,7 +147,8 @@ rule table_search:
     localrule: True
     shell:
         "gaher analysis table-search --progress {input.progress:q} --best {input.best:q} --runs {input.runs:q} "
-        "--confidence {params.confidence} --out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
+        "--confidence {params.confidence} {params.schemes} --out {output.csv:q} --out {output.md:q} "
+        "--out {output.tex:q} > {log:q} 2>&1"
 
 
 rule study_table:

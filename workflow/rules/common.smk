@@ -14,6 +14,7 @@
 #   compare_variants(task)                      -> ["original", "paper_table1", "polyak_gamma-ga0", ..., "random-ga0", ...]
 #   compare_runs(task)                          -> [run.json], every variant x evaluation seed
 #   compare_run(task, variant, seed)            -> one run.json
+#   scheme_flags()                              -> "--scheme=all=tpe ...": each experiment's GA scheme, for labels
 #   default_targets()                           -> every file of the default target (below)
 
 import os
@@ -360,10 +361,21 @@ def figure_summary(wildcards):
     return res(TABLES, family_table("curve_summary", CURVE_FIGURES[wildcards.figure][0]))
 
 
+def scheme_flags():
+    """`--scheme EXPERIMENT=SCHEME` per enabled search experiment, from its runs' merged GA configs,
+    for the commands that label methods: a table, figure or report names each search by its scheme
+    (GA, TPE, random search; gaher.analysis.tables.search_name)."""
+    schemes = {experiment: cfg["scheme"] for (experiment, _, _), cfg in GA_CONFIGS.items()}
+    return " ".join(shlex.quote(f"--scheme={experiment}={scheme}") for experiment, scheme in schemes.items())
+
+
 def figure_command(wildcards):
-    """The figure's `gaher analysis` command; the polyak/gamma figure gets the rows of random search
-    matched to that GA (it searched polyak and gamma too)."""
-    command = CURVE_FIGURES[wildcards.figure][1]
+    """The figure's `gaher analysis` command; the comparison's figures name each search by its scheme
+    and the polyak/gamma figure gets the rows of random search matched to that GA (it searched polyak
+    and gamma too)."""
+    summary, command = CURVE_FIGURES[wildcards.figure]
+    if summary == COMPARE:
+        command = f"{command} {scheme_flags()}".rstrip()
     matched = config["random_search"]["enabled"] and config["random_search"]["match"] == "polyak_gamma"
     return f"{command} --control {RANDOM_SEARCH}" if wildcards.figure == "polyak_gamma" and matched else command
 

@@ -16,6 +16,7 @@ rule paper_numbers:
         resamples=ANALYSIS["bootstrap_resamples"],
         confidence=ANALYSIS["confidence"],
         parts=report_parts(),
+        schemes=scheme_flags(),
     log:
         analysis_log("paper/numbers"),
     benchmark:
@@ -25,7 +26,7 @@ rule paper_numbers:
         "gaher analysis numbers --tau-runs {input.tau_runs:q} --compare-runs {input.compare_runs:q} "
         "--ga-best {input.ga_best:q} --ga-progress {input.ga_progress:q} --epochs {input.epochs:q} "
         "--scale-note {params.scale_note:q} --resamples {params.resamples} --confidence {params.confidence} "
-        "--parts {params.parts} --out {output:q} > {log:q} 2>&1"
+        "--parts {params.parts} {params.schemes} --out {output:q} > {log:q} 2>&1"
 
 
 rule paper_pdf:

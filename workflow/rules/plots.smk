@@ -39,13 +39,14 @@ rule plot_ga_progress:
                    labels={"figure": "ga_progress", "x axis": "generation"}),
     params:
         scale_note=config["scale_note"],
+        schemes=scheme_flags(),
     log:
         analysis_log("figures/ga_progress"),
     benchmark:
         analysis_bench("figures/ga_progress")
     localrule: True
     shell:
-        "gaher analysis plot-ga-progress --progress {input:q} --scale-note {params.scale_note:q} "
+        "gaher analysis plot-ga-progress --progress {input:q} --scale-note {params.scale_note:q} {params.schemes} "
         "--out {output.pdf:q} --out {output.png:q} > {log:q} 2>&1"
 
 
@@ -58,13 +59,14 @@ rule plot_reached:
                    labels={"figure": "reached_share", "x axis": "epochs"}),
     params:
         scale_note=config["scale_note"],
+        schemes=scheme_flags(),
     log:
         analysis_log("figures/reached_share"),
     benchmark:
         analysis_bench("figures/reached_share")
     localrule: True
     shell:
-        "gaher analysis plot-reached --runs {input:q} --scale-note {params.scale_note:q} "
+        "gaher analysis plot-reached --runs {input:q} --scale-note {params.scale_note:q} {params.schemes} "
         "--out {output.pdf:q} --out {output.png:q} > {log:q} 2>&1"
 
 

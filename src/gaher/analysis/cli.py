@@ -9,6 +9,7 @@ Exit codes: 0 success, 2 a usage error or an unreadable or inconsistent input (m
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -60,6 +61,24 @@ def _summarise(args: argparse.Namespace) -> int:
     return 0
 
 
+def _scheme(spec: str) -> tuple[str, str]:
+    """``--scheme EXPERIMENT=SCHEME`` -> (experiment, scheme): the search that ran an experiment,
+    which its labels name (gaher.analysis.tables.search_name)."""
+    experiment, sep, scheme = spec.partition("=")
+    if not sep or experiment not in layout.GA_CONFIG_BLOCKS or scheme not in tables.SEARCH_NAMES:
+        raise argparse.ArgumentTypeError(
+            f"{spec!r}: expected EXPERIMENT=SCHEME, EXPERIMENT one of {', '.join(layout.GA_CONFIG_BLOCKS)} "
+            f"and SCHEME one of {', '.join(tables.SEARCH_NAMES)}")
+    return experiment, scheme
+
+
+def _scheme_arg(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scheme", dest="schemes", type=_scheme, action="append", default=[],
+                        metavar="EXPERIMENT=SCHEME", help="the GA scheme that ran a search experiment, e.g. all=tpe, "
+                        "so that its labels name its search (TPE); once per experiment, default the GA "
+                        "(random search for random)")
+
+
 def _write_table(long: pd.DataFrame, display: Callable[..., pd.DataFrame], outs: list[Path],
                  raw_columns: tuple[str, ...] = ()) -> None:
     writers = {
@@ -75,7 +94,8 @@ def _write_table(long: pd.DataFrame, display: Callable[..., pd.DataFrame], outs:
 
 def _table_params(args: argparse.Namespace) -> int:
     long = tables.params_table(tables.read_table(args.best), tables.read_table(args.runs))
-    _write_table(long, tables.params_display, args.out, raw_columns=("Parameter",))
+    _write_table(long, functools.partial(tables.params_display, schemes=dict(args.schemes)), args.out,
+                 raw_columns=("Parameter",))
     return 0
 
 
@@ -83,7 +103,7 @@ def _table_epochs(args: argparse.Namespace) -> int:
     long = tables.epochs_table(tables.read_table(args.runs), args.seed, args.resamples, args.confidence)
 
     def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
-        return tables.epochs_display(frame)
+        return tables.epochs_display(frame, dict(args.schemes))
 
     _write_table(long, display, args.out)
     return 0
@@ -104,7 +124,7 @@ def _table_search(args: argparse.Namespace) -> int:
                                tables.read_table(args.runs), confidence=args.confidence)
 
     def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
-        return tables.search_display(frame)
+        return tables.search_display(frame, dict(args.schemes))
 
     _write_table(long, display, args.out)
     return 0
@@ -114,7 +134,8 @@ def _plot_reached(args: argparse.Namespace) -> int:
     from gaher.analysis import plots  # matplotlib only for the plot commands
 
     _check_figure_paths(args.out)
-    plots.save_figure(plots.plot_reached_share(tables.read_table(args.runs), args.scale_note), args.out)
+    plots.save_figure(plots.plot_reached_share(tables.read_table(args.runs), args.scale_note, dict(args.schemes)),
+                      args.out)
     return 0
 
 
@@ -186,7 +207,7 @@ def _numbers(args: argparse.Namespace) -> int:
     numbers = report_numbers(
         tables.read_table(args.tau_runs), tables.read_table(args.compare_runs), tables.read_table(args.ga_best),
         tables.read_table(args.ga_progress), tables.read_table(args.epochs), args.scale_note, args.resamples,
-        args.confidence)
+        args.confidence, dict(args.schemes))
     try:
         text = numbers_tex(numbers, args.parts)
     except ValueError as err:
@@ -201,11 +222,13 @@ def _plot(args: argparse.Namespace) -> int:
     _check_figure_paths([*args.out, *getattr(args, "env_steps_out", [])])
     table = tables.read_table(args.table)
     if args.command == "plot-ga-progress":
-        plots.save_figure(plots.plot_ga_progress(table, args.scale_note), args.out)
+        plots.save_figure(plots.plot_ga_progress(table, args.scale_note, dict(args.schemes)), args.out)
         return 0
     draw = {"plot-tau-sweep": plots.plot_tau_sweep, "plot-polyak-gamma": plots.plot_polyak_gamma,
             "plot-all-params": plots.plot_all_params, "plot-param-sets": plots.plot_param_sets}[args.command]
-    extra = {"controls": args.controls} if args.command == "plot-polyak-gamma" else {}
+    extra = {} if args.command == "plot-tau-sweep" else {"schemes": dict(args.schemes)}
+    if args.command == "plot-polyak-gamma":
+        extra["controls"] = args.controls
     for axis, outs in (("epochs", args.out), ("env_steps", args.env_steps_out)):
         if outs:
             plots.save_figure(draw(table, axis, args.scale_note, **extra), outs)
@@ -247,12 +270,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("table-params", help="Table 1: original vs GA-found parameters, beside the paper's")
     p.add_argument("--best", required=True, type=Path, help="GA best CSV (aggregate-ga)")
     p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
+    _scheme_arg(p)
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_params)
 
     p = sub.add_parser("table-epochs", help="epochs and env steps to the threshold, beside the follow-up's")
     p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
     _bootstrap_args(p)
+    _scheme_arg(p)
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_epochs)
 
@@ -269,6 +294,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--best", required=True, type=Path, help="ga_best.csv (aggregate-ga)")
     p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
     p.add_argument("--confidence", type=float, default=0.95, help="coverage of the median's interval")
+    _scheme_arg(p)
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_search)
 
@@ -276,6 +302,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "by each epoch, a panel per task")
     p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
     p.add_argument("--scale-note", required=True)
+    _scheme_arg(p)
     p.add_argument("--out", required=True, type=Path, action="append", help=".pdf or .png")
     p.set_defaults(func=_plot_reached)
 
@@ -307,6 +334,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--parts", nargs="*", default=[], metavar="PART",
                    help="the report parts the config has, whose sections the report shows "
                         "(gaher.analysis.numbers.REPORT_PARTS)")
+    _scheme_arg(p)
     p.add_argument("--out", required=True, type=Path, help="numbers.tex to write")
     p.set_defaults(func=_numbers)
 
@@ -326,6 +354,8 @@ def build_parser() -> argparse.ArgumentParser:
         if name == "plot-polyak-gamma":
             p.add_argument("--control", dest="controls", action="append", default=[],
                            help="a compare method searched over polyak and gamma beside the GA (random): its rows too")
+        if name != "plot-tau-sweep":  # the sweep's lines are polyak values, no search
+            _scheme_arg(p)
         p.set_defaults(func=_plot)
     return parser
 

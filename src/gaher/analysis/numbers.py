@@ -9,12 +9,20 @@ any config; the per-task lines hold only the tasks and methods that were run.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
 import pandas as pd
 
 from gaher.analysis.formatting import NA, count_text, fmt_interval, fmt_number, fmt_steps_interval, tex_escape
-from gaher.analysis.tables import METHOD_LABELS
+from gaher.analysis.tables import (
+    GA_NAME,
+    NO_SCHEMES,
+    RANDOM_SEARCH_NAME,
+    SEARCH_NAMES,
+    method_label,
+    search_name,
+    searches_name,
+)
 from gaher.layout import GA_EXPERIMENTS
 from gaher.param_sets import PARAM_SETS
 from gaher.published import FOLLOWUP_CITATION, FOLLOWUP_EPOCHS, PAPER_CITATION, task_family
@@ -46,7 +54,7 @@ def part_flag(part: str) -> str:
     return macro_name("part", part)
 
 
-def _task_items(epochs: pd.DataFrame) -> str:
+def _task_items(epochs: pd.DataFrame, schemes: Mapping[str, str]) -> str:
     """One \\item per task of the comparison: each method's epochs and env steps to the threshold
     (reached / runs), then the follow-up's means; only the tasks and methods that were run."""
     pooled = epochs[epochs["level"] == "method"]
@@ -58,7 +66,7 @@ def _task_items(epochs: pd.DataFrame) -> str:
         for rec in rows:
             epochs_text = fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1)
             steps_text = fmt_steps_interval(rec.env_steps_mean, rec.env_steps_low, rec.env_steps_high)
-            label = tex_escape(METHOD_LABELS.get(rec.method, rec.method))
+            label = tex_escape(method_label(rec.method, schemes))
             if rec.reached:
                 parts.append(f"{label} {epochs_text} epochs, {steps_text} steps ({rec.reached}/{rec.runs})")
             else:
@@ -70,10 +78,20 @@ def _task_items(epochs: pd.DataFrame) -> str:
     return "\n".join(items) or f"\\item {NA}"
 
 
+def search_kinds(experiments: Iterable[str], schemes: Mapping[str, str] = NO_SCHEMES) -> str:
+    """What a search run of the report may be: 'GA or random search', with any other search that
+    ran ``experiments`` ('GA, TPE or random search')."""
+    ran = {search_name(experiment, schemes) for experiment in experiments}
+    others = [name for name in dict.fromkeys(SEARCH_NAMES.values()) if name in ran
+              and name not in (GA_NAME, RANDOM_SEARCH_NAME)]
+    return ", ".join([GA_NAME, *others]) + f" or {RANDOM_SEARCH_NAME}"
+
+
 def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: pd.DataFrame,
                    ga_progress: pd.DataFrame, epochs: pd.DataFrame, scale_note: str, n_resamples: int,
-                   confidence: float) -> dict[str, str]:
-    """Macro name -> LaTeX text, from the aggregated tables and the workflow's settings."""
+                   confidence: float, schemes: Mapping[str, str] = NO_SCHEMES) -> dict[str, str]:
+    """Macro name -> LaTeX text, from the aggregated tables and the workflow's settings; ``schemes``
+    (experiment -> scheme) names each experiment's search in the text (\\SearchAll: GA or TPE)."""
     runs = pd.concat([tau_runs, compare_runs], ignore_index=True)
     thresholds = sorted(runs["stop_at"].dropna().unique())
     numbers = {
@@ -94,12 +112,15 @@ def report_numbers(tau_runs: pd.DataFrame, compare_runs: pd.DataFrame, ga_best: 
         "GAGenerations": count_text(ga_best["generations"]),
         "GATrainings": str(int(ga_best["trainings"].sum())),
         "GAIndividuals": str(int(ga_progress["individuals"].sum())),
-        "CompareTaskItems": _task_items(epochs),
+        "CompareTaskItems": _task_items(epochs, schemes),
+        "SearchesName": tex_escape(searches_name(ga_best["experiment"].unique(), schemes)),
+        "SearchKinds": tex_escape(search_kinds(ga_best["experiment"].unique(), schemes)),
     }
     for experiment in EXPERIMENTS:
         best = ga_best[ga_best["experiment"] == experiment]
         numbers[macro_name("GA runs", experiment)] = count_text(best.groupby("task")["ga_seed"].nunique())
         numbers[macro_name("GA tasks", experiment)] = _list_text(sorted(best["task"].unique()))
+        numbers[macro_name("search", experiment)] = tex_escape(search_name(experiment, schemes))
     return numbers
 
 

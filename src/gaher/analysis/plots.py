@@ -10,7 +10,7 @@ from __future__ import annotations
 import io
 import os
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import pandas as pd
@@ -20,7 +20,7 @@ from matplotlib.ticker import MaxNLocator
 
 from gaher.analysis.formatting import count_text, counted, fmt_number
 from gaher.analysis.statistics import bootstrap_is_range, reached_share
-from gaher.analysis.tables import METHOD_LABELS
+from gaher.analysis.tables import METHOD_LABELS, NO_SCHEMES, method_label, search_name
 from gaher.atomic import write_bytes_atomic
 from gaher.layout import ALL_SIX, POLYAK_GAMMA
 from gaher.param_sets import ORIGINAL, PARAM_SETS
@@ -151,12 +151,15 @@ def _compare_tasks(summary: pd.DataFrame, experiment: str) -> list[str]:
 
 
 def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
-                      experiment: str = POLYAK_GAMMA, controls: Sequence[str] = ()) -> Figure:
+                      experiment: str = POLYAK_GAMMA, controls: Sequence[str] = (),
+                      schemes: Mapping[str, str] = NO_SCHEMES) -> Figure:
     """The paper's Figures 2-3, one row per task and search: (a) each GA run's best parameters vs the
     original, (b) all GA runs pooled vs the original; then the same for each of ``controls``
-    (random search matched to the GA, which searched polyak and gamma too)."""
+    (random search matched to the GA, which searched polyak and gamma too). Each search is named by
+    its scheme (``schemes``: experiment -> scheme)."""
     searches = [experiment, *controls]
-    title = "GA over polyak and gamma" + (" and random search matched to it" if controls else f" ({experiment})")
+    title = f"{search_name(experiment, schemes)} over polyak and gamma" + (
+        " and random search matched to it" if controls else f" ({experiment})")
     rows = [(task, search) for task in _compare_tasks(summary, experiment) for search in searches
             if task in _compare_tasks(summary, search)]
     if not rows:
@@ -166,7 +169,7 @@ def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
         frame = summary[summary["task"] == task]
         variants = frame[(frame["level"] == "variant") & (frame["method"] == search)]
         original = frame[(frame["level"] == "variant") & (frame["method"] == ORIGINAL)]
-        who = "GA" if search == experiment else METHOD_LABELS.get(search, search)
+        who = search_name(search, schemes) if search == experiment else method_label(search, schemes)
         for ga_seed, curve in variants.groupby("ga_seed", sort=True):
             _curve(ax_a, curve, axis, f"{who} run {ga_seed}")
         pooled = frame[(frame["level"] == "method") & (frame["method"] == search)]
@@ -181,10 +184,12 @@ def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
     return fig
 
 
-def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experiment: str = ALL_SIX) -> Figure:
+def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experiment: str = ALL_SIX,
+                    schemes: Mapping[str, str] = NO_SCHEMES) -> Figure:
     """The paper's Figure 4: one panel per task, the original vs the GA-found parameters (all GA
-    runs of the task pooled)."""
-    title = f"GA over all six parameters ({experiment})"
+    runs of the task pooled), the search named by its scheme (``schemes``: experiment -> scheme)."""
+    search = search_name(experiment, schemes)
+    title = f"{search} over all six parameters ({experiment})"
     tasks = _compare_tasks(summary, experiment)
     if not tasks:
         return _empty(title, scale_note)
@@ -197,7 +202,7 @@ def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experimen
         ga = frame[frame["method"] == experiment]
         n_runs = summary.loc[(summary["task"] == task) & (summary["level"] == "variant")
                              & (summary["method"] == experiment), "ga_seed"].nunique()
-        _curve(ax, ga, axis, f"GA-found ({counted(n_runs, 'GA run')})")
+        _curve(ax, ga, axis, f"{search}-found ({counted(n_runs, f'{search} run')})")
         original = frame[frame["method"] == ORIGINAL]
         if not original.empty:
             _curve(ax, original, axis, "original", **_ORIGINAL_STYLE)
@@ -205,13 +210,15 @@ def plot_all_params(summary: pd.DataFrame, axis: str, scale_note: str, experimen
     for ax in flat[len(tasks):]:
         ax.set_axis_off()
     used = summary[summary["task"].isin(tasks) & summary["method"].isin([experiment, ORIGINAL])]
-    _curves_title(fig, used, title, scale_note, axis, "parameter set (GA-found: all GA runs of a task pooled)")
+    per = f"parameter set ({search}-found: all {search} runs of a task pooled)"
+    _curves_title(fig, used, title, scale_note, axis, per)
     return fig
 
 
-def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure:
+def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str,
+                    schemes: Mapping[str, str] = NO_SCHEMES) -> Figure:
     """Beyond the paper: one panel per compared task, one line per compare method (each named
-    parameter set, each GA experiment with its runs pooled).
+    parameter set, each GA experiment with its runs pooled, named by its scheme: ``schemes``).
 
     The mean and its interval are drawn solid over the epochs that every seed of the method logged;
     with compare.stop a run ends at the threshold, so later epochs average only the seeds still
@@ -232,7 +239,7 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure
             curve = frame[frame["method"] == method]
             seeds = int(curve["n"].max())
             complete = curve[curve["n"] == seeds]
-            label = f"{METHOD_LABELS.get(method, method)} ({seeds} seed{'s' if seeds != 1 else ''})"
+            label = f"{method_label(method, schemes)} ({seeds} seed{'s' if seeds != 1 else ''})"
             style = _ORIGINAL_STYLE if method == ORIGINAL else {"color": f"C{i % 10}"}
             _curve(ax, complete, axis, label, **style)
             later = curve[curve["epoch"] >= complete["epoch"].max()].sort_values("epoch")
@@ -244,9 +251,9 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str) -> Figure
     return fig
 
 
-def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
+def plot_ga_progress(progress: pd.DataFrame, scale_note: str, schemes: Mapping[str, str] = NO_SCHEMES) -> Figure:
     """Beyond the paper: best-so-far and population-mean fitness per generation, one panel per
-    GA experiment and task, one colour and marker per GA run.
+    GA experiment and task (named by its scheme: ``schemes``), one colour and marker per GA run.
 
     GA runs often share a best-so-far (every fitness 0, or the same epochs): each run's points sit
     slightly beside the generation, as in ``plot_ga_study``, so that equal lines stay apart, and
@@ -269,7 +276,7 @@ def plot_ga_progress(progress: pd.DataFrame, scale_note: str) -> Figure:
             bests += ax.plot(x, run["best_so_far"], label=f"run {ga_seed}: best so far", **style)
             means += ax.plot(x, run["population_mean_fitness"], linestyle=":",
                              label=f"run {ga_seed}: population mean", **style)
-        ax.set_title(f"{task}: {METHOD_LABELS.get(experiment, experiment)}", fontsize=10)
+        ax.set_title(f"{task}: {method_label(experiment, schemes)}", fontsize=10)
         ax.set_xlabel("generation")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         if frame["generation"].nunique() == 1:  # random search: one generation, not a fraction-ticked axis
@@ -345,16 +352,17 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
     return fig
 
 
-def _variant_label(run: pd.Series) -> str:
+def _variant_label(run: pd.Series, schemes: Mapping[str, str]) -> str:
     """A compare variant as the tables name it: a named set, or its search method and GA run."""
-    method = METHOD_LABELS.get(run["method"], run["method"])
+    method = method_label(run["method"], schemes)
     return method if pd.isna(run["ga_seed"]) else f"{method}, run {int(run['ga_seed'])}"
 
 
-def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
+def plot_reached_share(runs: pd.DataFrame, scale_note: str, schemes: Mapping[str, str] = NO_SCHEMES) -> Figure:
     """The share of each compare variant's seeds that had reached the threshold by each epoch,
     one panel per task: a survival view in which a run that never reached it within its cap
-    counts as not reached (a mean over the runs that reached it would leave it out)."""
+    counts as not reached (a mean over the runs that reached it would leave it out). Searches are
+    named by their scheme (``schemes``: experiment -> scheme)."""
     title = "Share of seeds that reached the threshold by each epoch"
     tasks = sorted(runs["task"].unique())
     if not tasks:
@@ -368,9 +376,9 @@ def plot_reached_share(runs: pd.DataFrame, scale_note: str) -> Figure:
             these = frame[frame["variant"] == variant]
             share = reached_share(these["epochs_to_threshold"].to_numpy(dtype=float, na_value=float("nan")), cap)
             style = _ORIGINAL_STYLE if variant == ORIGINAL else {"color": f"C{i % 10}"}
+            seeds = f"{len(these)} seed{'s' if len(these) != 1 else ''}"
             ax.step(range(1, cap + 1), share, where="post", linewidth=1.6,
-                    label=f"{_variant_label(these.iloc[0])} ({len(these)} seed{'s' if len(these) != 1 else ''})",
-                    **style)
+                    label=f"{_variant_label(these.iloc[0], schemes)} ({seeds})", **style)
         ax.set_title(task, fontsize=10)
         ax.set_xlabel("epoch")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))

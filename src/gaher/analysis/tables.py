@@ -7,7 +7,8 @@ Tables read the aggregated CSVs (never raw logs) and put the published numbers o
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from types import MappingProxyType
 
 import numpy as np
 import pandas as pd
@@ -26,14 +27,52 @@ from gaher.layout import ALL_SIX, POLYAK_GAMMA, RANDOM_SEARCH
 from gaher.param_sets import ORIGINAL, PAPER_TABLE1_SET
 from gaher.published import BASELINES_REPORTS, FOLLOWUP_EPOCHS, FOLLOWUP_NOTES, PAPER_TABLE1, task_family
 
+SEARCH_NAMES: dict[str, str] = {"generational": "GA", "steady_state": "GA", "random": "random search", "tpe": "TPE"}
+"""GA scheme (gaher.ga.config.SCHEMES) -> the name of its search in every table, figure and report
+label: the GA experiments run the same machinery with any scheme, so the label must say which."""
+GA_NAME, RANDOM_SEARCH_NAME = SEARCH_NAMES["generational"], SEARCH_NAMES["random"]
+NO_SCHEMES: Mapping[str, str] = MappingProxyType({})
+"""``schemes`` (experiment -> scheme) where none is given: every experiment searched by its default."""
+
+_SEARCH_LABELS: dict[str, str] = {
+    POLYAK_GAMMA: "{search} over polyak, gamma",
+    ALL_SIX: "{search} over all six",
+    RANDOM_SEARCH: "{search}",
+}
+"""How the tables name a search experiment, ``{search}`` its search's name (search_name)."""
+
+
+def search_name(experiment: str, schemes: Mapping[str, str] = NO_SCHEMES) -> str:
+    """The name of the search that ran ``experiment``: its scheme's in ``schemes`` (experiment ->
+    scheme); an experiment not there ran its default, random search for `random`, else the GA."""
+    default = "random" if experiment == RANDOM_SEARCH else "generational"
+    return SEARCH_NAMES[schemes.get(experiment, default)]
+
+
+def searches_name(experiments: Iterable[str], schemes: Mapping[str, str] = NO_SCHEMES) -> str:
+    """The one name for several searches at once, capitalised for Table 1's headers: theirs where
+    they share one ('GA', 'TPE', 'Random search'), 'Search' where they differ (a GA beside random
+    search), the paper's GA where there is none."""
+    names = {search_name(experiment, schemes) for experiment in experiments} or {GA_NAME}
+    name = names.pop() if len(names) == 1 else "search"
+    return name[:1].upper() + name[1:]
+
+
+def method_label(method: str, schemes: Mapping[str, str] = NO_SCHEMES) -> str:
+    """A compare method as the tables, figures and report name it: a named parameter set, or a search
+    experiment with the name of its search (``schemes``: experiment -> scheme, see search_name)."""
+    template = _SEARCH_LABELS.get(method)
+    return METHOD_LABELS.get(method, method) if template is None else template.format(
+        search=search_name(method, schemes))
+
+
 METHOD_LABELS: dict[str, str] = {
     ORIGINAL: "original (baselines)",
     PAPER_TABLE1_SET: "paper's Table 1 (GA-found)",
-    POLYAK_GAMMA: "GA over polyak, gamma",
-    ALL_SIX: "GA over all six",
-    RANDOM_SEARCH: "random search",
+    **{method: method_label(method) for method in _SEARCH_LABELS},
 }
-"""How the tables name a compare method: the named parameter sets, the GA experiments of Figures 2-4."""
+"""The compare methods in their order: the named parameter sets, then the search experiments of
+Figures 2-4 as labelled when searched by their default (the GA's, random search's)."""
 
 PARAM_LABELS: dict[str, tuple[str, str]] = {
     "gamma": ("gamma", r"$\gamma$"),
@@ -48,8 +87,14 @@ PARAM_LABELS: dict[str, tuple[str, str]] = {
 
 PARAMS_COLUMNS = ["experiment", "task", "ga_seed", "parameter", "searched", "original", "ga", "fitness",
                   "paper_original", "paper_ga"]
-PARAMS_DISPLAY_COLUMNS = ["GA experiment", "Task", "Parameter", "Original", "GA (best run)",
-                          "GA runs: median [min, max]", "GA runs", "Paper original", "Paper GA"]
+
+
+def params_display_columns(search: str) -> list[str]:
+    """Table 1's headers for reading, naming its experiments' search (searches_name); the paper's is a GA."""
+    return [f"{search} experiment", "Task", "Parameter", "Original", f"{search} (best run)",
+            f"{search} runs: median [min, max]", f"{search} runs", "Paper original", "Paper GA"]
+
+
 EPOCHS_COLUMNS = ["task", "level", "group", "method", "ga_runs", "runs", "reached", "epochs_mean", "epochs_low",
                   "epochs_high", "env_steps_mean", "env_steps_low", "env_steps_high", "max_epochs", "stop_at",
                   "followup_epochs", "followup_note", "baselines_report"]
@@ -96,13 +141,15 @@ def params_table(best: pd.DataFrame, runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=PARAMS_COLUMNS)
 
 
-def params_display(long: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
+def params_display(long: pd.DataFrame, tex: bool = False, schemes: Mapping[str, str] = NO_SCHEMES) -> pd.DataFrame:
     """Table 1 for reading: per experiment, task and searched parameter, the best GA run's value
-    (highest fitness, ties to the lowest GA seed), the median and range over GA runs, the paper's."""
+    (highest fitness, ties to the lowest GA seed), the median and range over GA runs, the paper's;
+    ``schemes`` (experiment -> scheme) names each experiment's search in its label and the headers."""
+    columns = params_display_columns(searches_name(long["experiment"].unique(), schemes))
     if long.empty:
         # A config without GA runs (e.g. config/hard_tasks.yaml): a table that says so, not a crash.
-        return pd.DataFrame([{c: ("no GA run in this config" if c == PARAMS_DISPLAY_COLUMNS[0] else NA)
-                              for c in PARAMS_DISPLAY_COLUMNS}], columns=PARAMS_DISPLAY_COLUMNS)
+        return pd.DataFrame([{c: ("no GA run in this config" if c == columns[0] else NA) for c in columns}],
+                            columns=columns)
     rows = []
     for (experiment, task), frame in long[long["searched"].astype(bool)].groupby(["experiment", "task"], sort=True):
         best_seed = frame.sort_values(["fitness", "ga_seed"], ascending=[False, True])["ga_seed"].iloc[0]
@@ -111,17 +158,14 @@ def params_display(long: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
             if values.empty:
                 continue
             ga = values["ga"]
-            rows.append({
-                "GA experiment": METHOD_LABELS.get(experiment, experiment), "Task": task,
-                "Parameter": PARAM_LABELS[name][1 if tex else 0],
-                "Original": fmt_number(values["original"].iloc[0], 3),
-                "GA (best run)": fmt_number(values.loc[values["ga_seed"] == best_seed, "ga"].iloc[0], 3),
-                "GA runs: median [min, max]": fmt_interval(ga.median(), ga.min(), ga.max(), 3),
-                "GA runs": str(len(values)),
-                "Paper original": fmt_number(values["paper_original"].iloc[0], 3),
-                "Paper GA": fmt_number(values["paper_ga"].iloc[0], 3),
-            })
-    return pd.DataFrame(rows, columns=PARAMS_DISPLAY_COLUMNS)
+            rows.append(dict(zip(columns, [
+                method_label(experiment, schemes), task, PARAM_LABELS[name][1 if tex else 0],
+                fmt_number(values["original"].iloc[0], 3),
+                fmt_number(values.loc[values["ga_seed"] == best_seed, "ga"].iloc[0], 3),
+                fmt_interval(ga.median(), ga.min(), ga.max(), 3), str(len(values)),
+                fmt_number(values["paper_original"].iloc[0], 3), fmt_number(values["paper_ga"].iloc[0], 3),
+            ], strict=True)))
+    return pd.DataFrame(rows, columns=columns)
 
 
 def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFrame, seed: int,
@@ -164,14 +208,15 @@ def _method_order(method: str) -> int:
     return list(METHOD_LABELS).index(method) if method in METHOD_LABELS else len(METHOD_LABELS)
 
 
-def epochs_display(table: pd.DataFrame) -> pd.DataFrame:
-    """The epochs table for reading: one row per task and method (GA runs pooled)."""
+def epochs_display(table: pd.DataFrame, schemes: Mapping[str, str] = NO_SCHEMES) -> pd.DataFrame:
+    """The epochs table for reading: one row per task and method (GA runs pooled), each search named
+    by its scheme (``schemes``: experiment -> scheme)."""
     frame = table[table["level"] == "method"].copy()
     frame["order"] = frame["method"].map(_method_order)
     rows = []
     for rec in frame.sort_values(["task", "order"]).itertuples(index=False):
         rows.append({
-            "Task": rec.task, "Parameters": METHOD_LABELS.get(rec.method, rec.method),
+            "Task": rec.task, "Parameters": method_label(rec.method, schemes),
             "Reached": f"{rec.reached}/{rec.runs}",
             "Epochs to threshold": fmt_interval(rec.epochs_mean, rec.epochs_low, rec.epochs_high, 1),
             "Env steps to threshold": fmt_steps_interval(rec.env_steps_mean, rec.env_steps_low,
@@ -484,9 +529,10 @@ def search_table(progress: pd.DataFrame, best: pd.DataFrame, runs: pd.DataFrame,
     return with_int_columns(pd.DataFrame(rows, columns=SEARCH_COLUMNS))
 
 
-def search_display(table: pd.DataFrame) -> pd.DataFrame:
+def search_display(table: pd.DataFrame, schemes: Mapping[str, str] = NO_SCHEMES) -> pd.DataFrame:
     """The search table for reading: the named parameter sets first, then each search's runs and
-    their pool; the best's parameters are the ones its search searched (the sets show those too)."""
+    their pool, each search named by its scheme (``schemes``: experiment -> scheme); the best's
+    parameters are the ones its search searched (the sets show those too)."""
     rows = []
     for task, frame in table.groupby("task", sort=True):
         searched = [name for name in SEARCHED_PARAMS
@@ -494,7 +540,7 @@ def search_display(table: pd.DataFrame) -> pd.DataFrame:
         shown = searched or list(SEARCHED_PARAMS)
         for rec in frame.itertuples(index=False):
             cap = f"> {rec.max_epochs}"
-            label = METHOD_LABELS.get(rec.method, rec.method)
+            label = method_label(rec.method, schemes)
             if rec.method == RANDOM_SEARCH and isinstance(rec.searched, str) and rec.searched:
                 names = rec.searched.split(";")  # random search searches what its config (or match) says
                 label = f"{label} over {', '.join(names) if len(names) < len(SEARCHED_PARAMS) else 'all six'}"
