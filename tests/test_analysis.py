@@ -780,7 +780,9 @@ def test_a_tpe_experiment_is_labelled_tpe_in_the_figures(compare_runs):
     assert plots.plot_all_params(summary, "epochs", "x").get_suptitle().startswith("GA over all six parameters")
     sets = [text.get_text() for text in plots.plot_param_sets(summary, "epochs", "x", TPE).axes[0].get_legend()
             .get_texts()]
-    assert sets == ["original (baselines) (2 seeds)", "GA over polyak, gamma (2 seeds)", "TPE over all six (2 seeds)"]
+    # polyak_gamma pools two GA runs' bests on one seed each: 2 lines' worth of runs, not 2 seeds.
+    assert sets == ["original (baselines) (2 seeds)", "GA over polyak, gamma (2 bests x 1 seed)",
+                    "TPE over all six (2 seeds)"]
     reached = _texts(plots.plot_reached_share(runs, "x", TPE))
     assert "TPE over all six, run 0 (2 seeds)" in reached and not [t for t in reached if "GA over all" in t]
     progress = pd.DataFrame([{"experiment": layout.ALL_SIX, "task": "FetchReach-v4", "ga_seed": 0, "generation": g,

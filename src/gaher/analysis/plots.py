@@ -232,14 +232,15 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str,
         return _empty(title, scale_note)
     fig, panels = _task_panels(tasks)
     order = [*PARAM_SETS, *(m for m in METHOD_LABELS if m not in PARAM_SETS)]
+    variants = summary[summary["level"] == "variant"]
     for ax, task in zip(panels, tasks, strict=True):
         frame = pooled[pooled["task"] == task]
         methods = sorted(frame["method"].unique(), key=lambda m: order.index(m) if m in order else len(order))
         for i, method in enumerate(methods):
             curve = frame[frame["method"] == method]
-            seeds = int(curve["n"].max())
-            complete = curve[curve["n"] == seeds]
-            label = f"{method_label(method, schemes)} ({seeds} seed{'s' if seeds != 1 else ''})"
+            runs = int(curve["n"].max())
+            complete = curve[curve["n"] == runs]
+            label = f"{method_label(method, schemes)} ({_pooled_text(variants, task, method, runs)})"
             style = _ORIGINAL_STYLE if method == ORIGINAL else {"color": f"C{i % 10}"}
             _curve(ax, complete, axis, label, **style)
             later = curve[curve["epoch"] >= complete["epoch"].max()].sort_values("epoch")
@@ -249,6 +250,15 @@ def plot_param_sets(summary: pd.DataFrame, axis: str, scale_note: str,
         _style_axes(ax, axis, task, _threshold(summary))
     _curves_title(fig, summary, title, scale_note, axis, "parameter set (dotted: after the first seed stopped)")
     return fig
+
+
+def _pooled_text(variants: pd.DataFrame, task: str, method: str, runs: int) -> str:
+    """What a pooled line averages: its seeds, or a search's bests times their seeds ('2 bests x 5
+    seeds', not '10 seeds': the bests share the seeds)."""
+    seeds = variants[(variants["task"] == task) & (variants["method"] == method)].groupby("group")["n"].max()
+    if len(seeds) <= 1:
+        return counted(runs, "seed")
+    return f"{len(seeds)} bests x {counted(count_text(seeds), 'seed')}"
 
 
 def plot_ga_progress(progress: pd.DataFrame, scale_note: str, schemes: Mapping[str, str] = NO_SCHEMES) -> Figure:
