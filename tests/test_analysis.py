@@ -417,8 +417,8 @@ def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
     assert (row["best_learners"], row["best_env_steps_mean"], row["best_env_steps_max"]) == (1, 1000.0, 1000.0)
     assert (row["runs"], row["reached"], row["epochs_mean"], row["env_steps_high"]) == (10, 9, 2.5, 1500.0)
     shown = tables.ga_study_display(table).iloc[0]
-    assert shown["Env steps spent (per GA run)"] == "60,000 (30,000)" and shown["Held-out: reached"] == "9/10"
-    assert shown["Best reached the threshold (GA runs)"] == "1/2"
+    assert shown["Env steps spent (per search run)"] == "60,000 (30,000)" and shown["Held-out: reached"] == "9/10"
+    assert shown["Best reached the threshold (search runs)"] == "1/2"
     assert shown["Best: env steps to threshold, training seed"] == "1,000 [1,000, 1,000]"
 
     with pytest.raises(ValueError, match=r"arm 'plain'.*'random'"):

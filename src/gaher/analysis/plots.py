@@ -322,8 +322,8 @@ _ARM_LINESTYLES = ("-", (0, (5, 3)), (0, (1, 2)), "-.")
 
 
 def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) -> Figure:
-    """The GA study (docs/ga.md), one figure: (a) env steps each GA run of each arm spent, (b) each
-    arm's bests trained on the held-out seeds (pooled over its GA runs) beside the original parameters.
+    """A study of search arms (docs/ga.md), one figure: (a) env steps each search run of each arm
+    spent, (b) each arm's bests on the held-out seeds (pooled over its runs) beside the original.
 
     ``spent``: ``tables.ga_study_spent``. ``held_out``: curve summaries at the method level, with an
     ``arm`` column (the original parameters' line taken from the first arm that has it).
@@ -339,8 +339,8 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
         ax_spent.hlines(runs["env_steps_trained"].mean(), i - 0.3, i + 0.3, color=f"C{i % 10}")
     ax_spent.set_xticks(range(len(arms)), arms)
     ax_spent.set_ylim(bottom=0)
-    ax_spent.set_ylabel("env steps spent per GA run (dot), mean (bar)")
-    ax_spent.set_title("(a) compute spent by each GA run", fontsize=10)
+    ax_spent.set_ylabel("env steps spent per search run (dot), mean (bar)")
+    ax_spent.set_title("(a) compute spent by each search run", fontsize=10)
     ax_spent.grid(alpha=0.3, axis="y")
 
     original = held_out[held_out["group"] == ORIGINAL]
@@ -356,7 +356,7 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
     _style_axes(ax_held, "epochs", "(b) the bests on the held-out seeds", _threshold(held_out))
     ax_held.legend(fontsize=7, loc="upper left")
     trainings = held_out.groupby(["arm", "group"])["n"].max()
-    _title(fig, f"GA study: compute spent per arm; held-out test success vs epoch, mean over "
+    _title(fig, f"Search arms: compute spent per arm; held-out test success vs epoch, mean over "
            f"{counted(count_text(trainings), 'training')} per line, {_band_text(trainings, held_out['confidence'])}",
            scale_note)
     return fig

@@ -234,8 +234,8 @@ GA_STUDY_COLUMNS = ["arm", "experiment", "task", "ga_runs", "trainings", "env_st
                     "runs", "reached", "epochs_mean", "epochs_low", "epochs_high", "env_steps_mean",
                     "env_steps_low", "env_steps_high"]
 _HELD_OUT_COLUMNS = GA_STUDY_COLUMNS[14:]
-GA_STUDY_DISPLAY_COLUMNS = ["Arm", "GA runs", "Trainings", "Env steps spent (per GA run)",
-                            "Best fitness: mean [min, max]", "Best reached the threshold (GA runs)",
+GA_STUDY_DISPLAY_COLUMNS = ["Arm", "Search runs", "Trainings", "Env steps spent (per search run)",
+                            "Best fitness: mean [min, max]", "Best reached the threshold (search runs)",
                             "Best: env steps to threshold, training seed", "Held-out: reached",
                             "Held-out: epochs to threshold", "Held-out: env steps to threshold"]
 
@@ -275,7 +275,7 @@ def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd
 STUDY_TESTS_COLUMNS = ["arm", "experiment", "task", "ga_runs", "seeds", "max_epochs", "epochs_mean", "epochs_min",
                        "epochs_max", "reference", "reference_difference", "reference_p", "original_difference",
                        "original_faster", "original_slower", "original_p"]
-STUDY_TESTS_DISPLAY_COLUMNS = ["Arm", "GA runs x held-out seeds", "Held-out epochs per GA run: mean [min, max]",
+STUDY_TESTS_DISPLAY_COLUMNS = ["Arm", "Search runs x held-out seeds", "Held-out epochs per search run: mean [min, max]",
                                "vs the reference arm: difference, p (exact, runs)",
                                "vs original: original - arm, faster / slower seeds, p (exact, paired over seeds)"]
 
@@ -335,8 +335,8 @@ def study_tests_display(table: pd.DataFrame) -> pd.DataFrame:
             f"{fmt_number(rec.reference_difference, 2)}, p = {fmt_number(rec.reference_p, 3)} " \
             f"(n = {rec.ga_runs} vs {reference_runs[rec.reference]})"
         rows.append({
-            "Arm": rec.arm, "GA runs x held-out seeds": f"{rec.ga_runs} x {rec.seeds}",
-            "Held-out epochs per GA run: mean [min, max]": fmt_interval(rec.epochs_mean, rec.epochs_min,
+            "Arm": rec.arm, "Search runs x held-out seeds": f"{rec.ga_runs} x {rec.seeds}",
+            "Held-out epochs per search run: mean [min, max]": fmt_interval(rec.epochs_mean, rec.epochs_min,
                                                                         rec.epochs_max, 2),
             "vs the reference arm: difference, p (exact, runs)": vs_reference,
             "vs original: original - arm, faster / slower seeds, p (exact, paired over seeds)":
@@ -363,12 +363,12 @@ def ga_study_display(table: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for rec in table.itertuples(index=False):
         rows.append({
-            "Arm": rec.arm, "GA runs": str(rec.ga_runs), "Trainings": str(rec.trainings),
-            "Env steps spent (per GA run)":
+            "Arm": rec.arm, "Search runs": str(rec.ga_runs), "Trainings": str(rec.trainings),
+            "Env steps spent (per search run)":
                 f"{fmt_steps(rec.env_steps_trained)} ({fmt_steps(rec.env_steps_per_ga_run)})",
             "Best fitness: mean [min, max]": fmt_interval(rec.best_fitness_mean, rec.best_fitness_min,
                                                           rec.best_fitness_max, 3),
-            "Best reached the threshold (GA runs)": f"{rec.best_learners}/{rec.ga_runs}",
+            "Best reached the threshold (search runs)": f"{rec.best_learners}/{rec.ga_runs}",
             "Best: env steps to threshold, training seed": fmt_steps_interval(rec.best_env_steps_mean,
                                                                               rec.best_env_steps_min,
                                                                               rec.best_env_steps_max),
