@@ -169,7 +169,7 @@ def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
         frame = summary[summary["task"] == task]
         variants = frame[(frame["level"] == "variant") & (frame["method"] == search)]
         original = frame[(frame["level"] == "variant") & (frame["method"] == ORIGINAL)]
-        who = search_name(search, schemes) if search == experiment else method_label(search, schemes)
+        who = search_name(search, schemes)  # the GA's (or TPE's), or its control's: random search
         for ga_seed, curve in variants.groupby("ga_seed", sort=True):
             _curve(ax_a, curve, axis, f"{who} run {ga_seed}")
         pooled = frame[(frame["level"] == "method") & (frame["method"] == search)]
@@ -386,9 +386,8 @@ def plot_reached_share(runs: pd.DataFrame, scale_note: str, schemes: Mapping[str
             these = frame[frame["variant"] == variant]
             share = reached_share(these["epochs_to_threshold"].to_numpy(dtype=float, na_value=float("nan")), cap)
             style = _ORIGINAL_STYLE if variant == ORIGINAL else {"color": f"C{i % 10}"}
-            seeds = f"{len(these)} seed{'s' if len(these) != 1 else ''}"
             ax.step(range(1, cap + 1), share, where="post", linewidth=1.6,
-                    label=f"{_variant_label(these.iloc[0], schemes)} ({seeds})", **style)
+                    label=f"{_variant_label(these.iloc[0], schemes)} ({counted(len(these), 'seed')})", **style)
         ax.set_title(task, fontsize=10)
         ax.set_xlabel("epoch")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
