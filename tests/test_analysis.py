@@ -755,6 +755,11 @@ def test_a_tpe_experiment_is_labelled_tpe_in_the_tables(compare_runs, ga_dir):
     progress, best, held = _search_frames()
     search = tables.search_display(tables.search_table(progress, best, held), {"random": "random"})
     assert search["Search"].iloc[1] == "random search over polyak, gamma"
+    paired = tables.paired_table(runs)
+    # Each GA run's best by its search and run, as the reached-share figure names it; not 'all-ga0'.
+    assert tables.paired_display(paired, TPE)["Parameters"].tolist() == \
+        ["TPE over all six, run 0", "GA over polyak, gamma, run 0", "GA over polyak, gamma, run 1"]
+    assert tables.paired_display(paired)["Parameters"].iloc[0] == "GA over all six, run 0"
 
 
 def test_table_1_headers_name_the_search_its_experiments_share_and_search_where_they_differ():
@@ -813,6 +818,8 @@ def test_the_cli_names_a_search_by_its_scheme_and_refuses_a_bad_scheme(tmp_path,
                      "--out", f"{t}/e.md"]) == 0
     shown = (t / "e.md").read_text()
     assert "| TPE over all six |" in shown and "| GA over polyak, gamma |" in shown
+    assert cli.main(["table-paired", "--runs", f"{t}/runs.csv", "--scheme", "all=tpe", "--out", f"{t}/p.md"]) == 0
+    assert "| TPE over all six, run 0 |" in (t / "p.md").read_text()
     for bad in ("all=ga", "all", "allsix=tpe"):
         with pytest.raises(SystemExit) as exit_info:
             cli.main([*epochs, "--scheme", bad, "--out", f"{t}/bad.md"])

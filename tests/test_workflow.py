@@ -325,11 +325,11 @@ def test_the_tpe_arms_labelling_commands_are_told_its_search_is_tpe(tmp_path):
     result = _snakemake(wf, f"{arm}/paper/numbers.tex", f"{arm}/figures/all_params_epochs.png",
                         f"{arm}/figures/param_sets_epochs.png", f"{arm}/figures/ga_progress.png",
                         f"{arm}/figures/reached_share.png", f"{arm}/tables/table_params.md",
-                        f"{arm}/tables/table_search.md", "-n", "-p", "--cores", "1",
+                        f"{arm}/tables/table_search.md", f"{arm}/tables/table_paired.md", "-n", "-p", "--cores", "1",
                         "--configfile", "config/tournament/tpe.yaml")
     assert result.returncode == 0, result.stderr[-3000:]
-    labelling = ("table-params", "table-epochs", "table-search", "numbers", "plot-all-params", "plot-param-sets",
-                 "plot-ga-progress", "plot-reached")
+    labelling = ("table-params", "table-epochs", "table-search", "table-paired", "numbers", "plot-all-params",
+                 "plot-param-sets", "plot-ga-progress", "plot-reached")
     commands = {name: [line for line in result.stdout.splitlines() if f"gaher analysis {name} " in line]
                 for name in labelling}
     for name, lines in commands.items():

@@ -117,13 +117,14 @@ rule table_paired:
         tex=res(TABLES, f"{TABLE_PAIRED}.tex"),
     params:
         confidence=ANALYSIS["confidence"],
+        schemes=scheme_flags(),
     log:
         analysis_log(TABLE_PAIRED),
     benchmark:
         analysis_bench(TABLE_PAIRED)
     localrule: True
     shell:
-        "gaher analysis table-paired --runs {input:q} --confidence {params.confidence} "
+        "gaher analysis table-paired --runs {input:q} --confidence {params.confidence} {params.schemes} "
         "--out {output.csv:q} --out {output.md:q} --out {output.tex:q} > {log:q} 2>&1"
 
 

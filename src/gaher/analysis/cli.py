@@ -113,7 +113,7 @@ def _table_paired(args: argparse.Namespace) -> int:
     long = tables.paired_table(tables.read_table(args.runs), confidence=args.confidence)
 
     def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
-        return tables.paired_display(frame)
+        return tables.paired_display(frame, dict(args.schemes))
 
     _write_table(long, display, args.out)
     return 0
@@ -285,6 +285,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "both trained: medians with distribution-free intervals, an exact paired test")
     p.add_argument("--runs", required=True, type=Path, help="compare runs CSV (aggregate-runs)")
     p.add_argument("--confidence", type=float, default=0.95, help="coverage asked of the medians' intervals")
+    _scheme_arg(p)
     p.add_argument("--out", required=True, type=Path, action="append", help=".csv, .md or .tex")
     p.set_defaults(func=_table_paired)
 

@@ -20,7 +20,7 @@ from matplotlib.ticker import MaxNLocator
 
 from gaher.analysis.formatting import count_text, counted, fmt_number
 from gaher.analysis.statistics import bootstrap_is_range, reached_share
-from gaher.analysis.tables import METHOD_LABELS, NO_SCHEMES, method_label, search_name
+from gaher.analysis.tables import METHOD_LABELS, NO_SCHEMES, method_label, search_name, variant_label
 from gaher.atomic import write_bytes_atomic
 from gaher.layout import ALL_SIX, POLYAK_GAMMA
 from gaher.param_sets import ORIGINAL, PARAM_SETS
@@ -362,12 +362,6 @@ def plot_ga_study(spent: pd.DataFrame, held_out: pd.DataFrame, scale_note: str) 
     return fig
 
 
-def _variant_label(run: pd.Series, schemes: Mapping[str, str]) -> str:
-    """A compare variant as the tables name it: a named set, or its search method and GA run."""
-    method = method_label(run["method"], schemes)
-    return method if pd.isna(run["ga_seed"]) else f"{method}, run {int(run['ga_seed'])}"
-
-
 def plot_reached_share(runs: pd.DataFrame, scale_note: str, schemes: Mapping[str, str] = NO_SCHEMES) -> Figure:
     """The share of each compare variant's seeds that had reached the threshold by each epoch,
     one panel per task: a survival view in which a run that never reached it within its cap
@@ -384,10 +378,11 @@ def plot_reached_share(runs: pd.DataFrame, scale_note: str, schemes: Mapping[str
         variants = sorted(frame["variant"].unique(), key=lambda v: (v != ORIGINAL, v))
         for i, variant in enumerate(variants):
             these = frame[frame["variant"] == variant]
+            label = variant_label(these["method"].iloc[0], these["ga_seed"].iloc[0], schemes)
             share = reached_share(these["epochs_to_threshold"].to_numpy(dtype=float, na_value=float("nan")), cap)
             style = _ORIGINAL_STYLE if variant == ORIGINAL else {"color": f"C{i % 10}"}
             ax.step(range(1, cap + 1), share, where="post", linewidth=1.6,
-                    label=f"{_variant_label(these.iloc[0], schemes)} ({counted(len(these), 'seed')})", **style)
+                    label=f"{label} ({counted(len(these), 'seed')})", **style)
         ax.set_title(task, fontsize=10)
         ax.set_xlabel("epoch")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))

@@ -66,6 +66,13 @@ def method_label(method: str, schemes: Mapping[str, str] = NO_SCHEMES) -> str:
         search=search_name(method, schemes))
 
 
+def variant_label(method: str, ga_seed: float, schemes: Mapping[str, str] = NO_SCHEMES) -> str:
+    """A compare variant as the tables and figures name it: a named set (``ga_seed`` NaN), or its search
+    experiment's label and the search run whose best it trained ('TPE over all six, run 0')."""
+    label = method_label(method, schemes)
+    return label if pd.isna(ga_seed) else f"{label}, run {int(ga_seed)}"
+
+
 METHOD_LABELS: dict[str, str] = {
     ORIGINAL: "original (baselines)",
     PAPER_TABLE1_SET: "paper's Table 1 (GA-found)",
@@ -403,7 +410,7 @@ def render_latex(frame: pd.DataFrame, raw_columns: Sequence[str] = ()) -> str:
     return "\n".join(lines) + "\n"
 
 
-PAIRED_COLUMNS = ["task", "variant", "method", "baseline", "pairs", "max_epochs", "baseline_reached",
+PAIRED_COLUMNS = ["task", "variant", "method", "ga_seed", "baseline", "pairs", "max_epochs", "baseline_reached",
                   "reached", "baseline_median", "baseline_median_low", "baseline_median_high", "median",
                   "median_low", "median_high", "median_coverage", "mean_difference", "faster", "slower", "p_value"]
 PAIRED_DISPLAY_COLUMNS = ["Task", "Parameters", "Seeds (paired)", "Reached", "Median epochs [interval]",
@@ -433,7 +440,8 @@ def paired_table(runs: pd.DataFrame, baseline: str = ORIGINAL, confidence: float
             test = paired_permutation_test(a, b, censored_at=cap + 1)
             ma, mb = median_interval(a, confidence), median_interval(b, confidence)
             rows.append({
-                "task": task, "variant": variant, "method": other["method"].iloc[0], "baseline": baseline,
+                "task": task, "variant": variant, "method": other["method"].iloc[0],
+                "ga_seed": other["ga_seed"].iloc[0], "baseline": baseline,
                 "pairs": test.n, "max_epochs": cap, "baseline_reached": int(np.isfinite(a).sum()),
                 "reached": int(np.isfinite(b).sum()), "baseline_median": ma.median, "baseline_median_low": ma.low,
                 "baseline_median_high": ma.high, "median": mb.median, "median_low": mb.low,
@@ -455,13 +463,14 @@ def _median_text(median: float, low: float, high: float, beyond: str,
     return f"{bound(median)} [{bound(low)}, {bound(high)}]"
 
 
-def paired_display(table: pd.DataFrame) -> pd.DataFrame:
-    """The paired comparison for reading; an interval from fewer than 6 seeds is their range."""
+def paired_display(table: pd.DataFrame, schemes: Mapping[str, str] = NO_SCHEMES) -> pd.DataFrame:
+    """The paired comparison for reading, each variant named by variant_label (``schemes``: see
+    search_name); an interval from fewer than 6 seeds is their range."""
     rows = []
     for rec in table.itertuples(index=False):
         beyond = f"> {rec.max_epochs}"
         rows.append({
-            "Task": rec.task, "Parameters": METHOD_LABELS.get(rec.variant, rec.variant),
+            "Task": rec.task, "Parameters": variant_label(rec.method, rec.ga_seed, schemes),
             "Seeds (paired)": str(rec.pairs), "Reached": f"{rec.reached}/{rec.pairs}",
             "Median epochs [interval]": _median_text(rec.median, rec.median_low, rec.median_high, beyond),
             "Interval coverage": f"{rec.median_coverage:.0%}" + (" (the range)" if rec.pairs < 6 else ""),
