@@ -523,6 +523,14 @@ def test_the_paired_table_pairs_each_variant_with_the_original_on_shared_seeds(c
     assert shown.loc[0, "Interval coverage"] == "50% (the range)"
 
 
+def test_latex_tables_stack_long_headers_so_that_no_bracket_reads_as_a_row_ends_length():
+    frame = pd.DataFrame({"Task": ["a_b"], "Original: median epochs [interval]": ["4 [2, 5]"]})
+    header = tables.render_latex(frame).splitlines()[2]
+    assert header == (r"Task & \begin{tabular}[b]{@{}l@{}}Original: \\{} median \\{} epochs \\{} [interval]"
+                      r"\end{tabular} \\")
+    assert "a\\_b & 4 [2, 5]" in tables.render_latex(frame)  # cells are not stacked
+
+
 def test_tex_escape_writes_comparison_signs_that_render_in_the_default_font_encoding():
     # A bare '>' in OT1 text prints as an inverted question mark ('success ¿= 0.85').
     assert formatting.tex_escape("success >= 0.85, < 1") == r"success \textgreater{}= 0.85, \textless{} 1"

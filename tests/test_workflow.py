@@ -336,6 +336,27 @@ def test_the_tpe_arms_labelling_commands_are_told_its_search_is_tpe(tmp_path):
         assert len(lines) == 1 and "--scheme=all=tpe" in lines[0], (name, lines)
 
 
+@pytest.mark.parametrize("figure", ["polyak_gamma", "all_params", "param_sets"])
+def test_the_report_captions_of_the_comparison_figures_name_each_search_as_the_figures_do(figure):
+    """curves.rst, as `snakemake --report` renders it (jinja2, the job's params): the TPE arm's
+    Fig. 4 caption says TPE, never GA (common.smk's search_names() gives the rule these names; the
+    end-to-end test reads the GA's in a built report)."""
+    import jinja2
+
+    from gaher.analysis.tables import search_name
+
+    searches = {experiment: search_name(experiment, {"all": "tpe"}) for experiment in ("polyak_gamma", "all")}
+    snakemake = {"wildcards": {"figure": figure}, "params": {"searches": searches},
+                 "config": {"analysis": {"confidence": 0.95}, "scale_note": "hand-made"}}
+    template = (REPO / "workflow/report/curves.rst").read_text()
+    caption = jinja2.Environment(undefined=jinja2.StrictUndefined).from_string(template).render(snakemake=snakemake)
+    expected = {"polyak_gamma": "Paper Figs. 2-3: GA over polyak and gamma, (a) each GA run's best",
+                "all_params": "Paper Fig. 4: TPE over all six parameters, original vs TPE-found per task",
+                "param_sets": "the paper's Table 1, the sets its searches found"}[figure]
+    assert expected in caption and caption.endswith("hand-made.")
+    assert "GA" not in caption or figure == "polyak_gamma", caption
+
+
 def test_the_held_out_seeds_must_miss_every_train_seed(tmp_path):
     wf = copy_workflow(tmp_path)
     bad = tmp_path / "bad.yaml"
@@ -432,7 +453,8 @@ def test_tiny_config_end_to_end(tmp_path):
     for item in items:
         assert f"Adding {item}" in built.stdout + built.stderr, item
     for caption in ("The epochs table", "paired against the original", "The paper's Table 1, reproduced",
-                    "Each GA run's best individual"):
+                    "Each search run's best individual", "Paper Fig. 4: GA over all six parameters, original vs "
+                    "GA-found", "Paper Figs. 2-3: GA over polyak and gamma, (a) each GA run's best"):
         assert caption in text, caption
     # A deleted raw log or intermediate table is seen by the next run (it is part of the default
     # target), which rebuilds it and what follows from it instead of reporting nothing to do.

@@ -26,9 +26,9 @@ rule aggregate_ga:
         assessed=all_ga_assessed,
         best=all_ga_best,
     output:
-        progress=report(res(TABLES, GA_PROGRESS_TABLE), caption="../report/ga_progress_table.rst", category="GA",
+        progress=report(res(TABLES, GA_PROGRESS_TABLE), caption="../report/ga_progress_table.rst", category="Search",
                         labels={"table": "GA progress per generation"}),
-        best=report(res(TABLES, GA_BEST_TABLE), caption="../report/ga_best.rst", category="GA",
+        best=report(res(TABLES, GA_BEST_TABLE), caption="../report/ga_best.rst", category="Search",
                     labels={"table": "each GA run's best"}),
     log:
         analysis_log("aggregate_ga"),
@@ -67,7 +67,7 @@ rule table_params:
         best=res(TABLES, GA_BEST_TABLE),
         runs=res(TABLES, family_table("runs", COMPARE)),
     output:
-        csv=report(res(TABLES, f"{TABLE_PARAMS}.csv"), caption="../report/table_params.rst", category="GA",
+        csv=report(res(TABLES, f"{TABLE_PARAMS}.csv"), caption="../report/table_params.rst", category="Search",
                    labels={"table": "Table 1 (parameters)"}),
         md=res(TABLES, f"{TABLE_PARAMS}.md"),
         tex=res(TABLES, f"{TABLE_PARAMS}.tex"),
@@ -134,7 +134,7 @@ rule table_search:
         best=res(TABLES, GA_BEST_TABLE),
         runs=res(TABLES, family_table("runs", COMPARE)),
     output:
-        csv=report(res(TABLES, f"{TABLE_SEARCH}.csv"), caption="../report/table_search.rst", category="GA",
+        csv=report(res(TABLES, f"{TABLE_SEARCH}.csv"), caption="../report/table_search.rst", category="Search",
                    labels={"table": "each search run, held out"}),
         md=res(TABLES, f"{TABLE_SEARCH}.md"),
         tex=res(TABLES, f"{TABLE_SEARCH}.tex"),

@@ -15,6 +15,7 @@
 #   compare_runs(task)                          -> [run.json], every variant x evaluation seed
 #   compare_run(task, variant, seed)            -> one run.json
 #   scheme_flags()                              -> "--scheme=all=tpe ...": each experiment's GA scheme, for labels
+#   search_names()                              -> {"all": "TPE", ...}: each experiment's search, for captions
 #   default_targets()                           -> every file of the default target (below)
 
 import os
@@ -36,6 +37,7 @@ from gaher.layout import checkpoint_file, ga_variant, polyak_dir
 from gaher.param_sets import PARAM_SETS, param_set
 from gaher.records import PROGRESS_CSV, RUN_JSON, RecordError, check_run_files
 from gaher.analysis.numbers import REPORT_PARTS, part_flag
+from gaher.analysis.tables import search_name
 from gaher.layout import ALL_SIX, POLYAK_GAMMA
 from gaher.workflow_config import WorkflowConfigError, compare_settings, plan_workflow, train_settings
 
@@ -361,12 +363,23 @@ def figure_summary(wildcards):
     return res(TABLES, family_table("curve_summary", CURVE_FIGURES[wildcards.figure][0]))
 
 
+def _schemes():
+    """Each enabled search experiment -> its GA scheme, from its runs' merged GA configs."""
+    return {experiment: cfg["scheme"] for (experiment, _, _), cfg in GA_CONFIGS.items()}
+
+
 def scheme_flags():
-    """`--scheme EXPERIMENT=SCHEME` per enabled search experiment, from its runs' merged GA configs,
-    for the commands that label methods: a table, figure or report names each search by its scheme
-    (GA, TPE, random search; gaher.analysis.tables.search_name)."""
-    schemes = {experiment: cfg["scheme"] for (experiment, _, _), cfg in GA_CONFIGS.items()}
-    return " ".join(shlex.quote(f"--scheme={experiment}={scheme}") for experiment, scheme in schemes.items())
+    """`--scheme EXPERIMENT=SCHEME` per enabled search experiment, for the commands that label
+    methods: a table, figure or report names each search by its scheme (GA, TPE, random search;
+    gaher.analysis.tables.search_name)."""
+    return " ".join(shlex.quote(f"--scheme={experiment}={scheme}") for experiment, scheme in _schemes().items())
+
+
+def search_names():
+    """Each search experiment -> the name of its search ("GA", "TPE"), for the HTML report's captions
+    (workflow/report/curves.rst), which name the searches as the figures do."""
+    schemes = _schemes()
+    return {experiment: search_name(experiment, schemes) for experiment in GA_CONFIG_BLOCKS}
 
 
 def figure_command(wildcards):

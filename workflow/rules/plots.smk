@@ -17,6 +17,7 @@ rule plot_curves:
     params:
         command=figure_command,
         scale_note=config["scale_note"],
+        searches=search_names(),
     log:
         analysis_log("figures/{figure}"),
     benchmark:

@@ -7,6 +7,7 @@ Tables read the aggregated CSVs (never raw logs) and put the published numbers o
 from __future__ import annotations
 
 import os
+import textwrap
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from types import MappingProxyType
 
@@ -397,13 +398,31 @@ def render_markdown(frame: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+LATEX_HEADER_WIDTH = 12
+"""Characters per line of a LaTeX table's header cell: a longer header ('Original: median epochs
+[interval]') stacks its words on lines of at most this many, so that it no longer sets its column's
+width and the report's wide tables shrink less to fit the page."""
+
+
+def _latex_header(text: str) -> str:
+    """``text`` escaped, its words on lines of at most LATEX_HEADER_WIDTH characters in a one-column
+    tabular aligned at its bottom line. Each line ends in a row end and an empty group: a bare row
+    end would read a next line opening with '[' ('[interval]') as its optional length."""
+    lines = textwrap.wrap(text, LATEX_HEADER_WIDTH, break_long_words=False, break_on_hyphens=False)
+    if len(lines) < 2:
+        return tex_escape(text)
+    return r"\begin{tabular}[b]{@{}l@{}}" + r" \\{} ".join(tex_escape(line) for line in lines) \
+        + r"\end{tabular}"
+
+
 def render_latex(frame: pd.DataFrame, raw_columns: Sequence[str] = ()) -> str:
-    """A booktabs ``tabular`` of ``frame``; cells of ``raw_columns`` are LaTeX already, the rest escaped."""
+    """A booktabs ``tabular`` of ``frame``, long headers stacked (_latex_header); cells of
+    ``raw_columns`` are LaTeX already, the rest escaped."""
     def cell(column: str, value: object) -> str:
         return str(value) if column in raw_columns else tex_escape(value)
 
     lines = [r"\begin{tabular}{" + "l" * len(frame.columns) + "}", r"\toprule",
-             " & ".join(tex_escape(c) for c in frame.columns) + r" \\", r"\midrule"]
+             " & ".join(_latex_header(c) for c in frame.columns) + r" \\", r"\midrule"]
     lines.extend(" & ".join(cell(c, v) for c, v in zip(frame.columns, row, strict=True)) + r" \\"
                  for row in frame.itertuples(index=False))
     lines += [r"\bottomrule", r"\end{tabular}"]
