@@ -393,6 +393,20 @@ def test_params_table_without_ga_runs_says_so():
     assert "no GA run in this config" in tables.render_markdown(shown)
 
 
+def test_the_best_table_counts_a_bests_training_runs_and_those_that_reached(ga_dir):
+    assessed = sorted(ga_dir.glob("gen*.assessed.json"))
+    _, best = logs.load_ga(assessed, [ga_dir / "best.json"])
+    one = json.loads((ga_dir / "best.json").read_text())
+    reached = int(one["epochs_to_threshold"] is not None)
+    assert (best["train_runs"].iloc[0], best["train_reached"].iloc[0]) == (1, reached)
+    # A best on three training seeds (train_seeds): no one epochs_to_threshold, two of three reached.
+    seeds = [{"seed": s, "epochs_to_threshold": e, "env_steps_to_threshold": e and 500 * e} for s, e in
+             ((0, 2), (1, None), (2, 4))]
+    (ga_dir / "best.json").write_text(json.dumps({**one, "epochs_to_threshold": None, "seeds": seeds}))
+    _, best = logs.load_ga(assessed, [ga_dir / "best.json"])
+    assert (best["train_runs"].iloc[0], best["train_reached"].iloc[0]) == (3, 2)
+
+
 def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
     progress = pd.DataFrame({
         "experiment": ["all", "all", "all", "polyak_gamma"], "ga_seed": [0, 0, 1, 0],
@@ -400,7 +414,8 @@ def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
     })
     best = pd.DataFrame({"experiment": ["all", "all", "polyak_gamma"], "task": ["FetchReach-v4"] * 3,
                          "ga_seed": [0, 1, 0], "fitness": [0.5, 1.0, 0.25],
-                         "env_steps_to_threshold": [1000.0, float("nan"), 500.0]})
+                         "env_steps_to_threshold": [1000.0, float("nan"), 500.0],
+                         "train_runs": [1, 3, 1], "train_reached": [1, 2, 1]})  # GA run 1: three seeds
     held = {"runs": 10, "reached": 9, "epochs_mean": 2.5, "epochs_low": 2.0, "epochs_high": 3.0,
             "env_steps_mean": 1250.0, "env_steps_low": 1000.0, "env_steps_high": 1500.0}
     epochs = pd.DataFrame([
@@ -413,12 +428,14 @@ def test_ga_study_table_sums_the_spend_and_takes_the_pooled_held_out_row():
     assert (row["ga_runs"], row["trainings"], row["env_steps_trained"], row["env_steps_per_ga_run"]) == \
         (2, 16, 60_000, 30_000)
     assert (row["best_fitness_mean"], row["best_fitness_min"], row["best_fitness_max"]) == (0.75, 0.5, 1.0)
-    # GA run 1's best never reached the threshold: one learner of two, its env steps alone.
-    assert (row["best_learners"], row["best_env_steps_mean"], row["best_env_steps_max"]) == (1, 1000.0, 1000.0)
+    # GA run 1's best trained three seeds, two reached (no one env steps): 3 of 4 training runs reached,
+    # the env steps are GA run 0's alone.
+    assert (row["best_train_runs"], row["best_learners"]) == (4, 3)
+    assert (row["best_env_steps_mean"], row["best_env_steps_max"]) == (1000.0, 1000.0)
     assert (row["runs"], row["reached"], row["epochs_mean"], row["env_steps_high"]) == (10, 9, 2.5, 1500.0)
     shown = tables.ga_study_display(table).iloc[0]
     assert shown["Env steps spent (per search run)"] == "60,000 (30,000)" and shown["Held-out: reached"] == "9/10"
-    assert shown["Best reached the threshold (search runs)"] == "1/2"
+    assert shown["Bests' training runs that reached the threshold"] == "3/4"
     assert shown["Best: env steps to threshold, training seed"] == "1,000 [1,000, 1,000]"
 
     with pytest.raises(ValueError, match=r"arm 'plain'.*'random'"):

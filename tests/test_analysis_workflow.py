@@ -94,6 +94,7 @@ def test_the_hard_task_study_regenerates_from_its_committed_raw_logs(tmp_path):
     ("tournament/paper_ga", ["tournament/paper_ga", "logs"]),
     ("tournament/random", ["tournament/random", "logs"]),
     ("tournament/tpe", ["tournament/tpe", "logs"]),
+    ("tournament/seeds3", ["tournament/seeds3", "logs"]),
     ("push_ga", ["push_ga", "push_ga_logs"]),  # the runs committed so far, links to results/hard followed
 ])
 def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_path, arm, arm_configs):
@@ -117,20 +118,22 @@ def test_each_search_arm_regenerates_its_committed_tables_from_its_raw_logs(tmp_
         assert (results / "figures" / figure.name).stat().st_size > 0, figure.name
 
 
-def test_the_ga_study_table_and_figure_come_from_a_rule_over_the_arms_committed_tables(tmp_path):
-    """config/ga_study/study.yaml: the study's table and figure, from the arms' committed tables only
-    (no training, no run of its own), come out as committed, byte for byte."""
+@pytest.mark.parametrize("study_dir", ["ga_study", "tournament"])
+def test_a_study_table_and_figure_come_from_a_rule_over_the_arms_committed_tables(tmp_path, study_dir):
+    """config/<study>/study.yaml (the GA study's arms, the tournament's): the study's table and
+    figure, from the arms' committed tables only (no training, no run of its own), come out as
+    committed, byte for byte."""
     wf = copy_workflow(tmp_path / "wf")
-    study = yaml.safe_load((REPO / "config/ga_study/study.yaml").read_text())["study"]
+    study = yaml.safe_load((REPO / f"config/{study_dir}/study.yaml").read_text())["study"]
     arms = [{**arm, "results_dir": str(REPO / arm["results_dir"])} for arm in study["arms"]]
     results = tmp_path / "study results"
     override = tmp_path / "here.yaml"
     override.write_text(yaml.safe_dump({"results_dir": str(results), "study": {"arms": arms}}))
-    configs = [str(wf / "config/ga_study/study.yaml"), str(override)]
+    configs = [str(wf / f"config/{study_dir}/study.yaml"), str(override)]
     planned = job_counts(snakemake(wf, "-n", "--configfile", *configs))
     assert planned == {"study_table": 1, "plot_study": 1, "study_tests": 1, "all": 1}
     snakemake(wf, "--configfile", *configs)
-    committed = REPO / "results" / "ga_study"
+    committed = REPO / "results" / study_dir
     for name in ("study.csv", "study.md", "study.png", "study_tests.csv", "study_tests.md"):
         assert (results / name).read_bytes() == (committed / name).read_bytes(), name
     assert not (results / "tables").exists() and not (results / "figures").exists()

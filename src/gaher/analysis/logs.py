@@ -50,12 +50,16 @@ GA_PROGRESS_COLUMNS: tuple[str, ...] = (
 )
 GA_BEST_COLUMNS: tuple[str, ...] = (
     "experiment", "task", "ga_seed", "id", "generation", "fitness", "epochs_to_threshold",
-    "env_steps_to_threshold", "trainings", "generations", "searched", *SEARCHED_PARAMS,
+    "env_steps_to_threshold", "train_runs", "train_reached", "trainings", "generations", "searched",
+    *SEARCHED_PARAMS,
 )
+"""A best on several training seeds (``train_seeds``) has no one epochs_to_threshold (null, its
+fitness is over the seeds): train_runs counts its training runs, train_reached those that reached
+the threshold, so that bests of one seed and of several compare in one unit."""
 
 INT_COLUMNS: tuple[str, ...] = (
     "ga_seed", "seed", "epochs_to_threshold", "env_steps_to_threshold", "epochs_run", "max_epochs", "workers",
-    "generation", "generations", "trainings", "individuals", "trained", "cached",
+    "generation", "generations", "trainings", "individuals", "trained", "cached", "train_runs", "train_reached",
 )
 """Integer columns of the tidy tables; nullable (Int64), so a run that never reached the threshold
 has an empty cell, not a float NaN that turns every other count into '6.0'."""
@@ -228,6 +232,13 @@ def _ga_progress_rows(experiment: str, task: str, ga_seed: int, ga_dir: Path,
     return rows
 
 
+def _train_runs(best: dict[str, Any]) -> dict[str, int]:
+    """train_runs and train_reached of a best.json: its per-seed runs (``seeds``), else its one run."""
+    seeds = best.get("seeds") or [best]
+    return {"train_runs": len(seeds),
+            "train_reached": sum(seed.get("epochs_to_threshold") is not None for seed in seeds)}
+
+
 def load_ga(assessed: Iterable[str | os.PathLike[str]],
             best: Iterable[str | os.PathLike[str]]) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(progress, best) of the GA runs whose genNNN.assessed.json and best.json files are given.
@@ -254,7 +265,8 @@ def load_ga(assessed: Iterable[str | os.PathLike[str]],
             "experiment": experiment, "task": task, "ga_seed": ga_seed, "id": record["id"],
             "generation": record["generation"], "fitness": record["fitness"],
             "epochs_to_threshold": record.get("epochs_to_threshold"),
-            "env_steps_to_threshold": record.get("env_steps_to_threshold"), "trainings": record.get("trainings"),
+            "env_steps_to_threshold": record.get("env_steps_to_threshold"), **_train_runs(record),
+            "trainings": record.get("trainings"),
             "generations": len(files), "searched": ";".join(config["searched"]),
             **{name: record["params"][name] for name in SEARCHED_PARAMS},
         })

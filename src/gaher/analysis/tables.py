@@ -238,12 +238,12 @@ def epochs_display(table: pd.DataFrame, schemes: Mapping[str, str] = NO_SCHEMES)
 
 GA_STUDY_COLUMNS = ["arm", "experiment", "task", "ga_runs", "trainings", "env_steps_trained",
                     "env_steps_per_ga_run", "best_fitness_mean", "best_fitness_min", "best_fitness_max",
-                    "best_learners", "best_env_steps_mean", "best_env_steps_min", "best_env_steps_max",
-                    "runs", "reached", "epochs_mean", "epochs_low", "epochs_high", "env_steps_mean",
-                    "env_steps_low", "env_steps_high"]
-_HELD_OUT_COLUMNS = GA_STUDY_COLUMNS[14:]
+                    "best_train_runs", "best_learners", "best_env_steps_mean", "best_env_steps_min",
+                    "best_env_steps_max", "runs", "reached", "epochs_mean", "epochs_low", "epochs_high",
+                    "env_steps_mean", "env_steps_low", "env_steps_high"]
+_HELD_OUT_COLUMNS = GA_STUDY_COLUMNS[GA_STUDY_COLUMNS.index("runs"):]
 GA_STUDY_DISPLAY_COLUMNS = ["Arm", "Search runs", "Trainings", "Env steps spent (per search run)",
-                            "Best fitness: mean [min, max]", "Best reached the threshold (search runs)",
+                            "Best fitness: mean [min, max]", "Bests' training runs that reached the threshold",
                             "Best: env steps to threshold, training seed", "Held-out: reached",
                             "Held-out: epochs to threshold", "Held-out: env steps to threshold"]
 
@@ -254,7 +254,8 @@ def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd
     Each arm is (label, experiment, ga_progress, ga_best, epochs table) from its own results
     directory. Spent: trainings and env steps over all its GA runs (``env_steps_trained``). Found:
     the best fitness of each GA run, and, in a unit that arms with different fitnesses share, how
-    many bests reached the threshold on the GA's training seed and their env steps to it. Held
+    many of the bests' training runs reached the threshold (one per best, or one per training seed
+    of a best on several) and the env steps to it of the bests on one training seed. Held
     out: the epochs table's row of the experiment pooled over its GA runs (its best parameters
     trained on the evaluation seeds), mean and interval as there.
     """
@@ -273,7 +274,8 @@ def ga_study_table(arms: Sequence[tuple[str, str, pd.DataFrame, pd.DataFrame, pd
             "ga_runs": ga_runs, "trainings": int(progress["trained"].sum()), "env_steps_trained": spent,
             "env_steps_per_ga_run": spent / ga_runs, "best_fitness_mean": float(best["fitness"].mean()),
             "best_fitness_min": float(best["fitness"].min()), "best_fitness_max": float(best["fitness"].max()),
-            "best_learners": len(learners), "best_env_steps_mean": learners.mean(),
+            "best_train_runs": int(best["train_runs"].sum()), "best_learners": int(best["train_reached"].sum()),
+            "best_env_steps_mean": learners.mean(),
             "best_env_steps_min": learners.min(), "best_env_steps_max": learners.max(),
             **{column: held_out[column].iloc[0] for column in _HELD_OUT_COLUMNS},
         })
@@ -376,7 +378,7 @@ def ga_study_display(table: pd.DataFrame) -> pd.DataFrame:
                 f"{fmt_steps(rec.env_steps_trained)} ({fmt_steps(rec.env_steps_per_ga_run)})",
             "Best fitness: mean [min, max]": fmt_interval(rec.best_fitness_mean, rec.best_fitness_min,
                                                           rec.best_fitness_max, 3),
-            "Best reached the threshold (search runs)": f"{rec.best_learners}/{rec.ga_runs}",
+            "Bests' training runs that reached the threshold": f"{rec.best_learners}/{rec.best_train_runs}",
             "Best: env steps to threshold, training seed": fmt_steps_interval(rec.best_env_steps_mean,
                                                                               rec.best_env_steps_min,
                                                                               rec.best_env_steps_max),
