@@ -27,9 +27,9 @@ rule aggregate_ga:
         best=all_ga_best,
     output:
         progress=report(res(TABLES, GA_PROGRESS_TABLE), caption="../report/ga_progress_table.rst", category="Search",
-                        labels={"table": "GA progress per generation"}),
+                        labels={"table": "search progress per generation"}),
         best=report(res(TABLES, GA_BEST_TABLE), caption="../report/ga_best.rst", category="Search",
-                    labels={"table": "each GA run's best"}),
+                    labels={"table": "each search run's best"}),
     log:
         analysis_log("aggregate_ga"),
     benchmark:
