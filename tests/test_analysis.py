@@ -673,7 +673,7 @@ def test_the_search_table_puts_each_run_beside_its_spend_and_counts_never_reache
     pooled = table[table["level"] == "method"].iloc[0]
     assert (pooled["trainings"], pooled["runs"], pooled["reached"]) == (22, 6, 3)
     shown = tables.search_display(tables.search_table(progress, best, runs))
-    assert list(shown["Run"]) == ["n/a", "seed 0", "seed 1", "all runs"]
+    assert list(shown["Run"]) == ["n/a", "run 0", "run 1", "all runs"]
     assert list(shown["Search"]) == ["original (baselines)", "random search over polyak, gamma",
                                      "random search over polyak, gamma", "random search over polyak, gamma"]
     assert list(shown["Best's parameters"])[:2] == ["polyak 0.95, gamma 0.98", "polyak 0.184, gamma 0.98"]
@@ -766,9 +766,13 @@ def test_every_scheme_has_a_search_name_and_only_the_gas_are_called_ga():
 
 def test_a_tpe_experiment_is_labelled_tpe_in_the_tables(compare_runs, ga_dir):
     runs, _ = logs.load_runs(compare_runs, logs.COMPARE)
-    epochs = tables.epochs_table(runs, seed=0, n_resamples=100)
-    shown = tables.epochs_display(epochs, TPE)["Parameters"].tolist()
-    assert shown == ["original (baselines)", "GA over polyak, gamma", "TPE over all six"]  # polyak_gamma: the GA
+    epochs = tables.epochs_table(runs, seed=0, n_resamples=100, schemes=TPE)
+    shown = tables.epochs_display(epochs, TPE).set_index("Parameters")
+    # polyak_gamma: the GA
+    assert shown.index.tolist() == ["original (baselines)", "GA over polyak, gamma", "TPE over all six"]
+    # The follow-up's GA-tuned mean stands beside a GA's all-six search, not beside TPE's.
+    assert shown.loc["TPE over all six", "Follow-up (epochs)"] == tables.NA
+    assert shown.loc["original (baselines)", "Follow-up (epochs)"] == "27.6"
     _, best = logs.load_ga(sorted(ga_dir.glob("gen*.assessed.json")), [ga_dir / "best.json"])
     params = tables.params_display(tables.params_table(best, runs), schemes=TPE)
     markdown = tables.render_markdown(params)
@@ -780,6 +784,7 @@ def test_a_tpe_experiment_is_labelled_tpe_in_the_tables(compare_runs, ga_dir):
     progress, best, held = _search_frames()
     search = tables.search_display(tables.search_table(progress, best, held), {"random": "random"})
     assert search["Search"].iloc[1] == "random search over polyak, gamma"
+    assert search["Run"].iloc[1] == "run 0"  # a search run, as the other tables name it, not a seed
     paired = tables.paired_table(runs)
     # Each GA run's best by its search and run, as the reached-share figure names it; not 'all-ga0'.
     assert tables.paired_display(paired, TPE)["Parameters"].tolist() == \

@@ -100,10 +100,11 @@ def _table_params(args: argparse.Namespace) -> int:
 
 
 def _table_epochs(args: argparse.Namespace) -> int:
-    long = tables.epochs_table(tables.read_table(args.runs), args.seed, args.resamples, args.confidence)
+    schemes = dict(args.schemes)
+    long = tables.epochs_table(tables.read_table(args.runs), args.seed, args.resamples, args.confidence, schemes)
 
     def display(frame: pd.DataFrame, tex: bool = False) -> pd.DataFrame:
-        return tables.epochs_display(frame, dict(args.schemes))
+        return tables.epochs_display(frame, schemes)
 
     _write_table(long, display, args.out)
     return 0

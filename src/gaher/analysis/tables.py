@@ -177,11 +177,13 @@ def params_display(long: pd.DataFrame, tex: bool = False, schemes: Mapping[str, 
 
 
 def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFrame, seed: int,
-                n_resamples: int, confidence: float) -> dict:
+                n_resamples: int, confidence: float, schemes: Mapping[str, str]) -> dict:
     epochs, steps = threshold_intervals(frame, seed, (task, level, group), n_resamples, confidence)
     followup = FOLLOWUP_EPOCHS.get(task_family(task))
-    # The follow-up's GA-tuned mean stands beside both GA-found sets: ours and the paper's Table 1.
-    followup_value = {ORIGINAL: followup[0], ALL_SIX: followup[1], PAPER_TABLE1_SET: followup[1]}.get(method) \
+    # The follow-up's GA-tuned mean stands beside both GA-found sets: ours, where a GA searched all six
+    # (not TPE or random search), and the paper's Table 1.
+    ga_found = {PAPER_TABLE1_SET, *([ALL_SIX] if search_name(ALL_SIX, schemes) == GA_NAME else [])}
+    followup_value = (followup[0] if method == ORIGINAL else followup[1] if method in ga_found else None) \
         if followup else None
     return {
         "task": task, "level": level, "group": group, "method": method,
@@ -195,20 +197,22 @@ def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFr
     }
 
 
-def epochs_table(runs: pd.DataFrame, seed: int, n_resamples: int = 2000, confidence: float = 0.95) -> pd.DataFrame:
+def epochs_table(runs: pd.DataFrame, seed: int, n_resamples: int = 2000, confidence: float = 0.95,
+                 schemes: Mapping[str, str] = NO_SCHEMES) -> pd.DataFrame:
     """Epochs and env steps to the threshold per task, for each compare variant (level 'variant')
     and each method pooled over its GA runs (level 'method').
 
     Means and bootstrap intervals are over the runs that reached the threshold (``reached`` of
     ``runs``); runs that never did are counted, not averaged. The follow-up's means stand beside
-    the original and the all-parameter GA.
+    the original, Table 1 and the all-parameter experiment where a GA ran it (``schemes``:
+    experiment -> scheme, see search_name).
     """
     rows = []
     for (task, variant), frame in runs.groupby(["task", "variant"], sort=True):
         rows.append(_epochs_row(task, "variant", variant, frame["method"].iloc[0], frame, seed, n_resamples,
-                                confidence))
+                                confidence, schemes))
     for (task, method), frame in runs.groupby(["task", "method"], sort=True):
-        rows.append(_epochs_row(task, "method", method, method, frame, seed, n_resamples, confidence))
+        rows.append(_epochs_row(task, "method", method, method, frame, seed, n_resamples, confidence, schemes))
     return pd.DataFrame(rows, columns=EPOCHS_COLUMNS)
 
 
@@ -578,7 +582,7 @@ def search_display(table: pd.DataFrame, schemes: Mapping[str, str] = NO_SCHEMES)
                       if rec.level != "method" else NA)
             rows.append({
                 "Task": task, "Search": label,
-                "Run": "all runs" if rec.level == "method" else NA if pd.isna(rec.ga_seed) else f"seed {rec.ga_seed}",
+                "Run": "all runs" if rec.level == "method" else NA if pd.isna(rec.ga_seed) else f"run {rec.ga_seed}",
                 "Trainings": NA if pd.isna(rec.trainings) else str(rec.trainings),
                 "Env steps spent": fmt_steps(rec.env_steps_trained), "Best's parameters": params,
                 "Held-out: reached": f"{rec.reached}/{rec.runs}",
