@@ -70,7 +70,8 @@ def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path
     write_json_atomic(directory / "gen000.assessed.json", assessed)
     text = report(tmp_path)
     first = population["individuals"][0]
-    assert "GA polyak_gamma FetchPush-v4 ga0: generations 1/2 assessed; trainings 1 done, 0 running, 5 left" in text
+    assert "GA polyak_gamma FetchPush-v4 ga0: generations 1/2 assessed; trainings 1 done, 0 running, 1 stopped, " \
+           "4 not started" in text
     assert f"best so far: g000-i00 (polyak {first['params']['polyak']}, gamma {first['params']['gamma']})" in text
     assert "stopped ga/polyak_gamma/FetchPush-v4/ga0/runs/gen000/ind001: epoch 2" in text
     # What ind000 spent: 200 env steps (progress.csv's last row); tests: 2 epochs + 3 finer tests, each
@@ -94,8 +95,8 @@ def test_a_ga_run_with_train_seeds_counts_each_seed_and_the_raced_off_ones(tmp_p
     write_json_atomic(directory / "runs" / "gen000" / "ind001" / "seed1" / "run.json", {"status": "raced"})
     text = report(tmp_path)
     # Generation 0: 3 done, 1 stopped, 1 raced, 1 not started; generation 1: 2 individuals x 3 seeds.
-    assert "GA all FetchReach-v4 ga0: generations 0/2 assessed; trainings 3 done, 0 running, 8 left, " \
-           "1 raced off" in text
+    assert "GA all FetchReach-v4 ga0: generations 0/2 assessed; trainings 3 done, 0 running, 1 stopped, " \
+           "7 not started, 1 raced off" in text
     assert "stopped ga/all/FetchReach-v4/ga0/runs/gen000/ind001/seed0: epoch 2" in text
 
 

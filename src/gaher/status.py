@@ -262,11 +262,14 @@ def report(results_dir: Path) -> str:
         experiment, task, seed = layout.parse_ga_run(directory)
         done = [t for t in run.trainings if t.state in ("done", "diverged")]
         running = [t for t in run.trainings if t.state == "running"]
+        stopped = [t for t in run.trainings if t.state == "stopped"]
+        unstarted = run.trainings_left - len(running) - len(stopped)
         rates += [t.seconds_per_epoch for t in run.trainings if t.seconds_per_epoch is not None]
         raced = sum(t.state == "raced" for t in run.trainings)
         lines.append(f"GA {experiment} {task} ga{seed}: generations {run.generations_assessed}/"
                      f"{run.generations_planned} assessed; trainings {len(done)} done, {len(running)} running, "
-                     f"{run.trainings_left} left" + (f", {raced} raced off" if raced else ""))
+                     + (f"{len(stopped)} stopped, " if stopped else "")
+                     + f"{unstarted} not started" + (f", {raced} raced off" if raced else ""))
         if done:
             lines.append(f"  spent: {len(done)} training{'s' * (len(done) != 1)} finished "
                          f"({sum(t.epochs_to_threshold is not None for t in done)} reached the threshold), "
@@ -277,14 +280,13 @@ def report(results_dir: Path) -> str:
             params = ", ".join(f"{k} {run.best['params'][k]}" for k in run.searched)
             lines.append(f"  best so far: {run.best['id']} ({params}), epochs to threshold "
                          f"{_fmt(run.best.get('epochs_to_threshold'), '{}')}")
-        for t in [*running, *(t for t in run.trainings if t.state == "stopped")]:
+        for t in [*running, *stopped]:
             lines.append(_unfinished_line(t, results_dir))
         if rates:
             known_rate = True
             rate = sum(rates) / len(rates)
             started = sum(max(run.cap - (t.epochs if t.state == "running" else t.resumes_after), 0)
-                          for t in run.trainings if t.state in ("running", "stopped"))
-            unstarted = run.trainings_left - len([t for t in run.trainings if t.state in ("running", "stopped")])
+                          for t in [*running, *stopped])
             seconds_left += rate * (started + unstarted * run.cap)
     compare = [training(p, _checkpoint(results_dir, p)) for p in _runs_under(results_dir)]
     if compare:
