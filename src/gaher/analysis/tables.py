@@ -177,12 +177,9 @@ def params_display(long: pd.DataFrame, tex: bool = False, schemes: Mapping[str, 
 
 
 def _epochs_row(task: str, level: str, group: str, method: str, frame: pd.DataFrame, seed: int,
-                n_resamples: int, confidence: float, schemes: Mapping[str, str]) -> dict:
+                n_resamples: int, confidence: float, ga_found: frozenset[str]) -> dict:
     epochs, steps = threshold_intervals(frame, seed, (task, level, group), n_resamples, confidence)
     followup = FOLLOWUP_EPOCHS.get(task_family(task))
-    # The follow-up's GA-tuned mean stands beside both GA-found sets: ours, where a GA searched all six
-    # (not TPE or random search), and the paper's Table 1.
-    ga_found = {PAPER_TABLE1_SET, *([ALL_SIX] if search_name(ALL_SIX, schemes) == GA_NAME else [])}
     followup_value = (followup[0] if method == ORIGINAL else followup[1] if method in ga_found else None) \
         if followup else None
     return {
@@ -207,12 +204,15 @@ def epochs_table(runs: pd.DataFrame, seed: int, n_resamples: int = 2000, confide
     the original, Table 1 and the all-parameter experiment where a GA ran it (``schemes``:
     experiment -> scheme, see search_name).
     """
+    # The follow-up's GA-tuned mean stands beside both GA-found sets: ours, where a GA searched all six
+    # (not TPE or random search), and the paper's Table 1.
+    ga_found = frozenset({PAPER_TABLE1_SET, *([ALL_SIX] if search_name(ALL_SIX, schemes) == GA_NAME else [])})
     rows = []
     for (task, variant), frame in runs.groupby(["task", "variant"], sort=True):
         rows.append(_epochs_row(task, "variant", variant, frame["method"].iloc[0], frame, seed, n_resamples,
-                                confidence, schemes))
+                                confidence, ga_found))
     for (task, method), frame in runs.groupby(["task", "method"], sort=True):
-        rows.append(_epochs_row(task, "method", method, method, frame, seed, n_resamples, confidence, schemes))
+        rows.append(_epochs_row(task, "method", method, method, frame, seed, n_resamples, confidence, ga_found))
     return pd.DataFrame(rows, columns=EPOCHS_COLUMNS)
 
 
