@@ -2,7 +2,7 @@
 # results/hard (results/hard/PROVENANCE.md), training nothing:
 #   snakemake --cores 2 --configfile config/hard_tasks.yaml config/hard_tasks_logs.yaml
 # It names exactly the runs committed so far for both sets (the comparison is under way):
-# FetchReach-v4 (seeds 100-109), FetchPush-v4 (seeds 100-104; paper_table1 105-106 are committed
+# FetchReach-v4 (seeds 100-109), FetchPush-v4 (seeds 100-104; paper_table1 105-108 are committed
 # too, and join when their original runs do), FetchPickAndPlace-v4 and FetchSlide-v4 (seed 100,
 # 15 epochs: the study's first sitting, before the cap became 50). Extend it as runs land.
 raw_logs_only: true

@@ -11,9 +11,10 @@
 # held-out seeds. Non-learners cost the 30-epoch cap (the original parameters' slowest seed took 30),
 # racing caps bred generations at twice the fewest epochs found so far. At 20 epochs per training
 # on average that is about 2,100 epochs (3,650 if every training runs to its cap): 44-77 core-hours
-# at 76 s per 4-worker epoch (the Intel Xeon VM, bench/RESULTS.md), 82-436 on this project's 2-core
-# AMD EPYC VMs, whose quiet epochs measured 140-430 s from one sitting to the next (PROVENANCE.md).
-# Precision fp32 for the whole study (no native bf16 on that VM; PROVENANCE.md).
+# at 76 s per 4-worker epoch (the Intel Xeon VM, bench/RESULTS.md), 50-436 on this project's 2-core
+# AMD EPYC VMs, whose quiet epochs measured 86-430 s from one sitting to the next (PROVENANCE.md).
+# Precision fp32 for the whole study (no native bf16 on the VM it started on; later VMs of that kind
+# show avx512_bf16, and the study stays fp32; PROVENANCE.md).
 #
 # The original and Table 1 runs on FetchPush seeds 100-104 are the five-task comparison's
 # (config/hard_tasks.yaml): results/push_ga/runs/compare/FetchPush-v4/{original,paper_table1} are
