@@ -80,7 +80,8 @@ def test_a_ga_run_counts_generations_trainings_left_and_its_best_so_far(tmp_path
             "25 s of training wall time") in text
     # 1 stopped at epoch 2 of 5 with no checkpoint (all 5 again), 1 not started, 3 of generation 1:
     # (5 + 5 + 3 x 5) epochs x 10 s.
-    assert "10 s per epoch measured): 0.1 h of one core" in text
+    assert "time left for the 1 GA run begun, at most (every training to its cap, " \
+           "10 s per epoch measured): 0.1 h of one core" in text
 
 
 def test_a_ga_run_with_train_seeds_counts_each_seed_and_the_raced_off_ones(tmp_path):
@@ -120,6 +121,18 @@ def test_a_stopped_training_resumes_after_its_checkpoints_epoch_or_starts_again_
     # Left: 2 epochs after ind000's checkpoint, 5 each for the other two: 12 x 360 s.
     assert "360 s per epoch measured): 1.2 h of one core" in text
 
+
+def test_the_time_left_sums_every_ga_run_begun_and_says_how_many(tmp_path):
+    """A run not yet drawn has no directory, so the bound can only cover the runs begun: it says so."""
+    config = {"population_size": 2, "generations": 1, "train": {"task": "FetchPush-v4", "epochs": 5}}
+    first, _ = _ga_run(tmp_path, "polyak_gamma", config)
+    second, _ = _ga_run(tmp_path, "random", config)
+    _progress(first / "runs" / "gen000" / "ind000", [0.1] * 5, seconds_per_epoch=360.0)
+    _progress(second / "runs" / "gen000" / "ind000", [0.1] * 5, seconds_per_epoch=360.0)
+    # Left in each run: ind000, stopped without a checkpoint (it starts again), and ind001, not
+    # started: 4 trainings x 5 epochs x 360 s.
+    assert "time left for the 2 GA runs begun, at most (every training to its cap, 360 s per epoch " \
+           "measured): 2.0 h of one core" in report(tmp_path)
 
 def test_the_trainings_table_has_a_row_per_training_and_none_for_a_cached_individual(tmp_path):
     directory, population = _ga_run(tmp_path, "polyak_gamma", {

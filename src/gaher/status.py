@@ -301,6 +301,9 @@ def report(results_dir: Path) -> str:
         lines.append("  nothing has run yet")
     if known_rate:
         rate = sum(rates) / len(rates)
-        lines.append(f"time left for the GA runs, at most (every training to its cap, {rate:.0f} s per epoch "
+        # Only runs with a config.json are known here: a run the config names but not yet drawn
+        # (and the held-out trainings under runs/) would add to this.
+        begun = f"{len(ga_dirs)} GA run{'s' * (len(ga_dirs) != 1)} begun"
+        lines.append(f"time left for the {begun}, at most (every training to its cap, {rate:.0f} s per epoch "
                      f"measured): {_hours(seconds_left)} of one core")
     return "\n".join(lines)
