@@ -134,6 +134,7 @@ def test_the_time_left_sums_every_ga_run_begun_and_says_how_many(tmp_path):
     assert "time left for the 2 GA runs begun, at most (every training to its cap, 360 s per epoch " \
            "measured): 2.0 h of one core" in report(tmp_path)
 
+
 def test_the_trainings_table_has_a_row_per_training_and_none_for_a_cached_individual(tmp_path):
     directory, population = _ga_run(tmp_path, "polyak_gamma", {
         "population_size": 3, "generations": 2, "train": {"task": "FetchPush-v4", "epochs": 5}})
