@@ -369,6 +369,35 @@ def test_the_held_out_seeds_must_miss_every_train_seed(tmp_path):
 # ---------------------------------------------------------------- end to end (trains, minutes)
 
 
+def test_a_rerun_schedules_the_trainings_it_interrupted_before_new_ones(tmp_path):
+    """Every training rule gives a job whose checkpoint exists priority 1 and its siblings none
+    (common.smk's resume_first), so Snakemake resumes interrupted trainings first."""
+    from gaher.layout import checkpoint_file
+
+    wf = copy_workflow(tmp_path)
+    interrupted = {
+        "tau_sweep_train": "runs/tau_sweep/FetchReach-v4/polyak0.50/seed1",
+        "compare_train_param_set": "runs/compare/FetchReach-v4/original/seed1",
+        "compare_train_ga": "runs/compare/FetchReach-v4/all-ga0/seed1",
+        "ga_evaluate": "ga/polyak_gamma/FetchReach-v4/ga0/runs/gen000/ind001",
+        "ga_evaluate_seed": "ga/all/FetchReach-v4/ga0/runs/gen000/ind002/seed3",
+    }
+    for run in interrupted.values():
+        path = wf / "results/tiny" / checkpoint_file(run)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(b"")
+    args = ("--configfile", "tests/data/tiny_config.yaml", "tests/data/tiny_search_schemes.yaml")
+    result = _snakemake(wf, "-n", "--cores", "2", *args)
+    assert result.returncode == 0, (result.stdout + result.stderr)[-3000:]
+    trainings = {}  # (rule, run directory) -> whether the job has priority 1
+    for block in re.split(r"^(?=rule \w+:$)", result.stdout, flags=re.M):
+        job = re.match(r"rule (\w+):\n(?:    input: .*\n)?    output: results/tiny/(\S+?)/[^/\s]+[,\n]", block)
+        if job and job[1] in TRAINING_RULES:
+            trainings[(job[1], job[2])] = bool(re.search(r"^    priority: 1$", block, flags=re.M))
+    assert set(interrupted.items()) <= set(trainings) and len(trainings) > len(interrupted)
+    assert {job for job, first in trainings.items() if first} == set(interrupted.items())
+
+
 def _check_ga_run(results: Path, experiment: str, task: str, ga_seed: int, generations: int, population: int):
     ga_dir = results / "ga" / experiment / task / f"ga{ga_seed}"
     assert json.loads((ga_dir / "config.json").read_text())["seed"] == ga_seed

@@ -213,6 +213,19 @@ def checkpoint_of(wildcards, output):
     return res(checkpoint_file(os.path.relpath(os.path.dirname(output[0]), R)))
 
 
+def resume_first(*run_dir_pattern):
+    """A training rule's priority: 1 for a job whose checkpoint exists (an interrupted training),
+    0 otherwise, so that a rerun finishes what it interrupted before it starts new trainings;
+    Snakemake otherwise picks its own order among the jobs ready to run."""
+    pattern = os.path.join(*run_dir_pattern)
+
+    def priority(wildcards):
+        run = pattern.format(**dict(wildcards.items()))
+        return 1 if os.path.exists(res(checkpoint_file(run))) else 0
+
+    return priority
+
+
 def ga_config_params(wildcards):
     return GA_CONFIGS[_ga_key(wildcards.experiment, wildcards.task, wildcards.ga_seed)]
 

@@ -55,6 +55,7 @@ rule ga_evaluate:
         log_of(GA_RUN, GA_TRAINING),
     benchmark:
         bench_of(GA_RUN, GA_TRAINING)
+    priority: resume_first(GA_RUN, GA_TRAINING)
     threads: ga_train_threads
     resources:
         runtime=train_runtime,
@@ -85,6 +86,7 @@ rule ga_evaluate_seed:
         log_of(GA_RUN, GA_SEED_TRAINING),
     benchmark:
         bench_of(GA_RUN, GA_SEED_TRAINING)
+    priority: resume_first(GA_RUN, GA_SEED_TRAINING)
     threads: ga_train_threads
     resources:
         runtime=train_runtime,

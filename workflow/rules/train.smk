@@ -14,6 +14,7 @@ rule tau_sweep_train:
         log_of(TAU_SWEEP_RUN),
     benchmark:
         bench_of(TAU_SWEEP_RUN)
+    priority: resume_first(TAU_SWEEP_RUN)
     threads: tau_sweep_threads
     resources:
         runtime=train_runtime,
@@ -37,6 +38,7 @@ rule compare_train_param_set:
         log_of(COMPARE_SET_RUN),
     benchmark:
         bench_of(COMPARE_SET_RUN)
+    priority: resume_first(COMPARE_SET_RUN)
     threads: compare_threads
     resources:
         runtime=train_runtime,
@@ -61,6 +63,7 @@ rule compare_train_ga:
         log_of(COMPARE_GA_RUN),
     benchmark:
         bench_of(COMPARE_GA_RUN)
+    priority: resume_first(COMPARE_GA_RUN)
     threads: compare_threads
     resources:
         runtime=train_runtime,
