@@ -207,21 +207,20 @@ def run_dir(wildcards, output):
     return os.path.dirname(output[0])
 
 
-def checkpoint_of(wildcards, output):
-    """The training's checkpoint (gaher.layout.checkpoint_file): not an output, so a killed
-    training's rerun resumes from it."""
-    return res(checkpoint_file(os.path.relpath(os.path.dirname(output[0]), R)))
+def checkpoint_of(*run_dir_pattern):
+    """A training's checkpoint (gaher.layout.checkpoint_file), a pattern Snakemake fills with the
+    job's wildcards: not an output, so a killed training's rerun resumes from it."""
+    return res(checkpoint_file(os.path.join(*run_dir_pattern)))
 
 
 def resume_first(*run_dir_pattern):
     """A training rule's priority: 1 for a job whose checkpoint exists (an interrupted training),
     0 otherwise, so that a rerun finishes what it interrupted before it starts new trainings;
     Snakemake otherwise picks its own order among the jobs ready to run."""
-    pattern = os.path.join(*run_dir_pattern)
+    checkpoint_pattern = checkpoint_of(*run_dir_pattern)
 
     def priority(wildcards):
-        run = pattern.format(**dict(wildcards.items()))
-        return 1 if os.path.exists(res(checkpoint_file(run))) else 0
+        return 1 if os.path.exists(checkpoint_pattern.format(**dict(wildcards.items()))) else 0
 
     return priority
 

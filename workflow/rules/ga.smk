@@ -49,7 +49,7 @@ rule ga_evaluate:
         res(GA_RUN, GA_TRAINING, RUN_JSON),
     params:
         run_dir=run_dir,
-        checkpoint=checkpoint_of,
+        checkpoint=checkpoint_of(GA_RUN, GA_TRAINING),
         index=ga_evaluate_index,
     log:
         log_of(GA_RUN, GA_TRAINING),
@@ -78,7 +78,7 @@ rule ga_evaluate_seed:
         res(GA_RUN, GA_SEED_TRAINING, RUN_JSON),
     params:
         run_dir=run_dir,
-        checkpoint=checkpoint_of,
+        checkpoint=checkpoint_of(GA_RUN, GA_SEED_TRAINING),
         index=ga_evaluate_index,
         seed_index=ga_seed_index,
         earlier=ga_earlier_seed_dirs,

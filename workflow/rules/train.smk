@@ -8,7 +8,7 @@ rule tau_sweep_train:
         progress=res(TAU_SWEEP_RUN, PROGRESS_CSV),
     params:
         run_dir=run_dir,
-        checkpoint=checkpoint_of,
+        checkpoint=checkpoint_of(TAU_SWEEP_RUN),
         flags=tau_sweep_flags,
     log:
         log_of(TAU_SWEEP_RUN),
@@ -31,7 +31,7 @@ rule compare_train_param_set:
         progress=res(COMPARE_SET_RUN, PROGRESS_CSV),
     params:
         run_dir=run_dir,
-        checkpoint=checkpoint_of,
+        checkpoint=checkpoint_of(COMPARE_SET_RUN),
         flags=compare_flags,
         param_set=param_set_flags,
     log:
@@ -57,7 +57,7 @@ rule compare_train_ga:
         progress=res(COMPARE_GA_RUN, PROGRESS_CSV),
     params:
         run_dir=run_dir,
-        checkpoint=checkpoint_of,
+        checkpoint=checkpoint_of(COMPARE_GA_RUN),
         flags=compare_flags,
     log:
         log_of(COMPARE_GA_RUN),
