@@ -3,8 +3,11 @@ title: gaher workflow config
 description: >-
   The config of the Snakemake workflow (config/config.yaml, config/paper.yaml, or any file given
   with --configfile). validate() fills each missing field with its default. The override blocks
-  (ga.train, tau_sweep.train, compare.train, ga_polyak_gamma.ga, ga_all.ga) default to {}:
-  each field they leave out inherits the value of the block they override.
+  (ga.train, tau_sweep.train, compare.train, ga_polyak_gamma.ga, ga_all.ga, random_search.ga and
+  each of those ga blocks' train) default to {}: each field they leave out inherits the value of
+  the block they override. The GA options beyond the paper (race_factor, fitness, train_seeds,
+  rng_stream, fine_test_cycles, operators) have no default: left out, they are off and stay out of
+  the GA's config file, so that a GA run without them reads as before they existed.
 type: object
 additionalProperties: false
 
@@ -43,9 +46,9 @@ $defs:
       scheme: {type: string, enum: [generational, steady_state, tpe], description: "generational (the paper's Alg. 1), steady_state (the original code) or tpe (Optuna's TPE, elitism 0); random_search uses scheme random itself"}
       race_factor: {type: [number, "null"], minimum: 1, description: "racing (ours, off when left out or null): generation g's trainings capped at min(train.epochs, ceil(race_factor x E)), E the fewest epochs to the threshold so far"}
       fitness: {type: string, enum: [epochs, env_steps, mean_epochs], description: "epochs: the paper's 1 / epochs to the threshold (when left out); env_steps: 1 / env steps to it, from finer tests (needs fine_test_cycles); mean_epochs: 1 / mean epochs over train_seeds, never reached = cap + 1"}
-      train_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true, description: "k training seeds per candidate (needs fitness mean_epochs; racing across them); must be disjoint from compare.seeds"}
-      rng_stream: {type: integer, minimum: 1, description: "the GA's draws from default_rng([seed, generation, rng_stream]), a stream of its own (docs/ga.md, Random streams)"}
-      fine_test_cycles: {type: integer, minimum: 1, description: "with fitness env_steps: test every this many cycles"}
+      train_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true, description: "k training seeds per candidate (needs fitness mean_epochs; racing across them); must be disjoint from compare.seeds; left out: the one train_seed"}
+      rng_stream: {type: integer, minimum: 1, description: "the GA's draws from default_rng([seed, generation, rng_stream]), a stream of its own (docs/ga.md, Random streams); left out: default_rng([seed, generation])"}
+      fine_test_cycles: {type: integer, minimum: 1, description: "with fitness env_steps (needed there, refused elsewhere): test every this many cycles"}
       operators: {type: [object, "null"], description: "null or left out: the paper's operators; {selection|crossover|mutation: {name, parameters}}: breed with an operator of gaher.ga.operators.REGISTRY instead of the paper's (generational and steady_state; names and parameters checked by the GA config, docs/ga.md)"}
       population_size: {type: integer, minimum: 2, description: "individuals per generation (steady_state: of generation 0)"}
       generations: {type: integer, minimum: 1, maximum: 999, description: "generations, numbered 0 .. generations-1"}
@@ -116,7 +119,7 @@ properties:
     default: {}
     allOf: [{$ref: "#/$defs/ga_settings"}]
     properties:
-      scheme: {default: generational, description: "generational or steady_state"}
+      scheme: {default: generational, description: "generational, steady_state or tpe"}
       population_size: {default: 30, description: "individuals per generation (the paper: 30)"}
       generations: {default: 30, description: "generations (the paper: 30)"}
       selection_pressure: {default: 1.5, description: "linear ranking s"}

@@ -1,7 +1,8 @@
 """The genetic algorithm: a small pure library (encoding, operators, generations) and its CLI steps.
 
-The Snakefile imports :func:`load_ga_config` and :func:`evaluations_in_generation`; the steps
-are ``gaher ga init | evaluate | assess | breed | best | run`` (see docs/ga.md).
+The workflow (:mod:`gaher.workflow_config`) plans with :func:`load_ga_config` and
+:func:`evaluations_in_generation`; the steps are
+``gaher ga init | evaluate | assess | breed | best | run`` (see docs/ga.md).
 """
 
 from gaher.ga.config import (
