@@ -78,7 +78,8 @@ def test_the_schema_ga_settings_are_ga_config_fields_with_its_defaults_and_range
     defaults = schema["properties"]["ga"]["properties"]
     # The workflow sets seed (ga_seeds) and searched (the experiment); synthetic is gaher ga run's only.
     assert set(settings) == (set(DEFAULTS) | set(OPTIONS)) - {"seed", "searched", "synthetic"}
-    assert set(defaults) <= set(DEFAULTS)
+    # Every paper field has the GA config's default; the opt-in options have none (config/README.md).
+    assert set(defaults) == set(DEFAULTS) - {"seed", "searched", "synthetic"}
     for name, spec in defaults.items():
         assert spec["default"] == DEFAULTS[name], name
     base = {"train": {"epochs": 5}}  # what race_factor and train_seeds need
