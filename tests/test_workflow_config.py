@@ -77,9 +77,10 @@ def test_the_schema_ga_settings_are_ga_config_fields_with_its_defaults_and_range
     settings = schema["$defs"]["ga_settings"]["properties"]
     defaults = schema["properties"]["ga"]["properties"]
     # The workflow sets seed (ga_seeds) and searched (the experiment); synthetic is gaher ga run's only.
-    assert set(settings) == (set(DEFAULTS) | set(OPTIONS)) - {"seed", "searched", "synthetic"}
+    not_in_schema = {"seed", "searched", "synthetic"}
+    assert set(settings) == (set(DEFAULTS) | set(OPTIONS)) - not_in_schema
     # Every paper field has the GA config's default; the opt-in options have none (config/README.md).
-    assert set(defaults) == set(DEFAULTS) - {"seed", "searched", "synthetic"}
+    assert set(defaults) == set(DEFAULTS) - not_in_schema
     for name, spec in defaults.items():
         assert spec["default"] == DEFAULTS[name], name
     base = {"train": {"epochs": 5}}  # what race_factor and train_seeds need
