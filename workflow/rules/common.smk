@@ -203,10 +203,6 @@ def train_flags(settings):
 # ---------------------------------------------------------------- input, params and threads functions
 
 
-def run_dir(wildcards, output):
-    return os.path.dirname(output[0])
-
-
 def checkpoint_of(*run_dir_pattern):
     """A training's checkpoint (gaher.layout.checkpoint_file), a pattern Snakemake fills with the
     job's wildcards: not an output, so a killed training's rerun resumes from it."""

@@ -48,7 +48,7 @@ rule ga_evaluate:
     output:
         res(GA_RUN, GA_TRAINING, RUN_JSON),
     params:
-        run_dir=run_dir,
+        run_dir=res(GA_RUN, GA_TRAINING),
         checkpoint=checkpoint_of(GA_RUN, GA_TRAINING),
         index=ga_evaluate_index,
     log:
@@ -77,7 +77,7 @@ rule ga_evaluate_seed:
     output:
         res(GA_RUN, GA_SEED_TRAINING, RUN_JSON),
     params:
-        run_dir=run_dir,
+        run_dir=res(GA_RUN, GA_SEED_TRAINING),
         checkpoint=checkpoint_of(GA_RUN, GA_SEED_TRAINING),
         index=ga_evaluate_index,
         seed_index=ga_seed_index,

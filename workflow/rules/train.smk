@@ -7,7 +7,7 @@ rule tau_sweep_train:
         run=res(TAU_SWEEP_RUN, RUN_JSON),
         progress=res(TAU_SWEEP_RUN, PROGRESS_CSV),
     params:
-        run_dir=run_dir,
+        run_dir=res(TAU_SWEEP_RUN),
         checkpoint=checkpoint_of(TAU_SWEEP_RUN),
         flags=tau_sweep_flags,
     log:
@@ -30,7 +30,7 @@ rule compare_train_param_set:
         run=res(COMPARE_SET_RUN, RUN_JSON),
         progress=res(COMPARE_SET_RUN, PROGRESS_CSV),
     params:
-        run_dir=run_dir,
+        run_dir=res(COMPARE_SET_RUN),
         checkpoint=checkpoint_of(COMPARE_SET_RUN),
         flags=compare_flags,
         param_set=param_set_flags,
@@ -56,7 +56,7 @@ rule compare_train_ga:
         run=res(COMPARE_GA_RUN, RUN_JSON),
         progress=res(COMPARE_GA_RUN, PROGRESS_CSV),
     params:
-        run_dir=run_dir,
+        run_dir=res(COMPARE_GA_RUN),
         checkpoint=checkpoint_of(COMPARE_GA_RUN),
         flags=compare_flags,
     log:
