@@ -711,6 +711,22 @@ def test_the_polyak_gamma_figure_adds_a_row_for_each_control_with_runs():
     assert len(plots.plot_polyak_gamma(no_random, "epochs", "hand-made", controls=("random",)).axes) == 2
 
 
+def test_the_polyak_gamma_figure_reads_a_tasks_ga_and_control_rows_on_one_epoch_scale():
+    from gaher.analysis import plots
+
+    rows = _curve_rows("original", "variant", "original", np.nan)
+    rows += _curve_rows("polyak_gamma", "variant", "polyak_gamma-ga0", 0)
+    rows += _curve_rows("polyak_gamma", "method", "polyak_gamma", np.nan)
+    long = pd.DataFrame(_curve_rows("random", "variant", "random-ga0", 0)
+                        + _curve_rows("random", "method", "random", np.nan))
+    long = pd.concat([long, long.assign(epoch=long["epoch"] + 27, env_steps=long["env_steps"] + 27 * 20000)])
+    summary = pd.concat([pd.DataFrame(rows), long], ignore_index=True)
+    fig = plots.plot_polyak_gamma(summary, "epochs", "hand-made", controls=("random",))
+    limits = {ax.get_xlim() for ax in fig.axes}
+    assert len(limits) == 1
+    assert limits.pop()[1] >= 30
+
+
 def test_curve_titles_call_a_band_of_three_seeds_a_range_and_count_one_run_in_the_singular():
     from gaher.analysis import plots
 

@@ -165,7 +165,13 @@ def plot_polyak_gamma(summary: pd.DataFrame, axis: str, scale_note: str,
     if not rows:
         return _empty(title, scale_note)
     fig, axes = _grid(len(rows), 2)
+    first_of_task: dict[str, Axes] = {}
     for (ax_a, ax_b), (task, search) in zip(axes, rows, strict=True):
+        # One x-axis per task, so that its GA and control rows read on the same epoch scale.
+        shared = first_of_task.setdefault(task, ax_a)
+        for ax in (ax_a, ax_b):
+            if ax is not shared:
+                ax.sharex(shared)
         frame = summary[summary["task"] == task]
         variants = frame[(frame["level"] == "variant") & (frame["method"] == search)]
         original = frame[(frame["level"] == "variant") & (frame["method"] == ORIGINAL)]
