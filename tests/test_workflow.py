@@ -177,6 +177,8 @@ INVALID_CONFIGS = [
      "config study.arms[1].label = 'a' is used twice"),
     ({"study": {"reference": "b", "arms": [{"label": "a", "results_dir": "x", "experiment": "all"}]}},
      "config study.reference = 'b': not an arm's label; choose one of: a"),
+    ({"results_dir": "out", "study": {"arms": [{"label": "a", "results_dir": "out/", "experiment": "all"}]}},
+     "config study.arms[0].results_dir = 'out/' is the study's own results_dir"),
     # plan_workflow: each GA run's config, by the GA's own checks
     ({"ga": {"population_size": 0}}, "population_size"),
     ({"ga": {"elitism": 9}}, "config ga / ga_polyak_gamma.ga (GA run polyak_gamma FetchReach-v4 ga0): elitism = 9"),

@@ -219,6 +219,12 @@ def _check_names(config: dict[str, Any]) -> None:
     for i, label in enumerate(labels):
         if label in labels[:i]:
             raise WorkflowConfigError(f"config study.arms[{i}].label = {label!r} is used twice; give each arm its own")
+    own = os.path.abspath(config["results_dir"])
+    for i, arm in enumerate(config["study"]["arms"]):
+        # The study's rules would own the arm's tables too, and rebuild them from this config's runs.
+        if os.path.abspath(arm["results_dir"]) == own:
+            raise WorkflowConfigError(f"config study.arms[{i}].results_dir = {arm['results_dir']!r} is the study's "
+                                      "own results_dir; give the study a results_dir of its own")
     reference = config["study"]["reference"]
     if reference is not None and reference not in labels:
         raise WorkflowConfigError(f"config study.reference = {reference!r}: not an arm's label; choose one of: "

@@ -261,7 +261,7 @@ properties:
           additionalProperties: false
           properties:
             label: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "the arm's name in the table and figure"}
-            results_dir: {type: string, minLength: 1, description: "the results_dir of the arm's own config"}
+            results_dir: {type: string, minLength: 1, description: "the results_dir of the arm's own config (not the study's own: its rules would rebuild the arm's tables)"}
             experiment: {type: string, enum: [polyak_gamma, all, random], description: "the arm's GA experiment there"}
   resources:
     description: Snakemake resources of each kind of job (runtime in minutes).
